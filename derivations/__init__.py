@@ -1,0 +1,1 @@
+"""Model derivations: one module per model, plus the shared mechanics and hybrid-system layers."""

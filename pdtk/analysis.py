@@ -1,0 +1,97 @@
+"""Fixed points of a model's section map, found numerically (scipy path) from the model's guesses.
+
+Used by ``pdtk limit-cycle`` and by claims. Each fixed point is refined by Newton on the simulated
+section map, and its multipliers come from the variational equations (or central differences where
+the section chart is singular at the fixed point).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from pdtk.derivations.hybrid import Guess, Model
+from pdtk.numerics import hybrid
+from pdtk.numerics.fixedpoints import FixedPoint, multipliers, newton
+from pdtk.numerics.system import NumericSystem
+
+
+@dataclass
+class FixedPointReport:
+    label: str
+    note: str
+    found: bool
+    message: str
+    section: np.ndarray | None = None
+    state: np.ndarray | None = None
+    period: float | None = None
+    fixed_point: FixedPoint | None = None
+    expected: dict = field(default_factory=dict)
+
+    @property
+    def stable(self) -> bool | None:
+        return None if self.fixed_point is None else self.fixed_point.stable()
+
+    def as_dict(self, system: NumericSystem) -> dict:
+        out: dict = {"label": self.label, "note": self.note, "found": self.found, "message": self.message}
+        if self.found:
+            fp = self.fixed_point
+            out["section"] = {n: float(v) for n, v in zip(system.module.SECTION, self.section)}
+            out["state"] = {n: float(v) for n, v in zip(system.module.STATE, self.state)}
+            out["period"] = self.period
+            out["multipliers"] = [{"re": float(m.real), "im": float(m.imag), "abs": float(abs(m))}
+                                  for m in fp.multipliers]
+            out["spectral_radius"] = fp.spectral_radius
+            out["stable"] = self.stable
+            out["newton"] = {"iterations": fp.newton.iterations, "residual": fp.newton.residual}
+        if self.expected:
+            out["closed_form"] = self.expected
+        return out
+
+
+def section_jacobian(system: NumericSystem, s, p, method: str, **kw) -> np.ndarray:
+    if method == "variational":
+        return hybrid.section_jacobian_variational(system, s, p, **kw)[0]
+    step = 1e-6 * max(1.0, float(np.max(np.abs(s)))) if np.any(s) else 1e-7
+    return hybrid.jacobian_fd(lambda v: _checked_map(system, v, p, **kw).x, s, step=step)
+
+
+def _checked_map(system, s, p, **kw):
+    r = hybrid.section_map(system, s, p, **kw)
+    if not r.success:
+        raise FloatingPointError(r.message)
+    return r
+
+
+def refine(system: NumericSystem, p, guess: Guess, **kw) -> FixedPointReport:
+    """Newton on the simulated section map from ``guess``; multipliers at the converged point."""
+    s0 = np.asarray(guess.section, dtype=float)
+    method = guess.jacobian
+
+    def resid(s):
+        return _checked_map(system, s, p, **kw).x - s
+
+    def jac(s):
+        return section_jacobian(system, s, p, method, **kw) - np.eye(s.size)
+
+    res = newton(resid, jac, s0)
+    if not res.converged:
+        return FixedPointReport(guess.label, guess.note, False, f"Newton failed: {res.message}",
+                                expected=guess.expected)
+    s = res.x
+    r = _checked_map(system, s, p, **kw)
+    jac_s = section_jacobian(system, s, p, method, **kw)
+    fp = FixedPoint(s, jac_s, multipliers(jac_s), r.t if guess.has_period else None, res)
+    state = system.from_section(s, p)
+    return FixedPointReport(guess.label, guess.note, True, "converged", s, np.asarray(state), fp.period, fp,
+                            guess.expected)
+
+
+def fixed_points(model: Model, params, system: NumericSystem | None = None, **kw) -> list[FixedPointReport]:
+    """Every fixed point the model predicts at ``params``, each refined numerically."""
+    if model.guesses is None:
+        raise ValueError(f"model `{model.name}` declares no fixed-point guesses")
+    system = system or NumericSystem.of(model)
+    p = system.params(params)
+    return [refine(system, p, g, **kw) for g in model.guesses(params)]
