@@ -27,11 +27,17 @@ def render_files(model: str | Model) -> dict[str, str]:
     m = _model(model)
     system = m.derive()
     header, source = c99.render(system)
-    init = (f'"""Generated simulators of model `{m.name}` ({m.title}; {m.source}).\n\n'
-            f"Files: {m.name}.h / {m.name}.c (C99) and {m.name}_np.py (numpy). Do not edit: run\n"
-            '`pdtk regenerate`.\n"""\n')
-    return {"__init__.py": init, f"{m.name}.h": header, f"{m.name}.c": source,
-            f"{m.name}_np.py": numpy_backend.render(system)}
+    init = (
+        f'"""Generated simulators of model `{m.name}` ({m.title}; {m.source}).\n\n'
+        f"Files: {m.name}.h / {m.name}.c (C99) and {m.name}_np.py (numpy). Do not edit: run\n"
+        '`pdtk regenerate`.\n"""\n'
+    )
+    return {
+        "__init__.py": init,
+        f"{m.name}.h": header,
+        f"{m.name}.c": source,
+        f"{m.name}_np.py": numpy_backend.render(system),
+    }
 
 
 def compile(model, backend: str = "numpy"):  # noqa: A001 - the design's name

@@ -27,8 +27,9 @@ def compiler() -> str:
 
 
 def cache_dir() -> Path:
-    root = os.environ.get("PDTK_CACHE") or os.path.join(os.environ.get("XDG_CACHE_HOME", os.path.expanduser("~/.cache")),
-                                                         "pdtk")
+    root = os.environ.get("PDTK_CACHE") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME", os.path.expanduser("~/.cache")), "pdtk"
+    )
     path = Path(root)
     try:
         path.mkdir(parents=True, exist_ok=True)
@@ -38,16 +39,27 @@ def cache_dir() -> Path:
     return path
 
 
-def build(name: str, header: str, source: str, *, shared: bool = True, flags: list[str] | None = None,
-          extra_sources: dict[str, str] | None = None, out_dir: Path | None = None) -> Path:
+def build(
+    name: str,
+    header: str,
+    source: str,
+    *,
+    shared: bool = True,
+    flags: list[str] | None = None,
+    extra_sources: dict[str, str] | None = None,
+    out_dir: Path | None = None,
+) -> Path:
     """Compile ``source`` (with ``header`` beside it) and return the library or executable path.
 
     Results are cached by a hash of the inputs and flags, so repeated calls are free.
     """
     flags = list(flags if flags is not None else [*STRICT_FLAGS, "-O2"])
     extra_sources = extra_sources or {}
-    key = hashlib.sha256("\0".join([name, header, source, *flags, str(shared),
-                                    *sorted(f"{k}\0{v}" for k, v in extra_sources.items())]).encode()).hexdigest()[:16]
+    key = hashlib.sha256(
+        "\0".join(
+            [name, header, source, *flags, str(shared), *sorted(f"{k}\0{v}" for k, v in extra_sources.items())]
+        ).encode()
+    ).hexdigest()[:16]
     out_dir = out_dir or cache_dir() / f"{name}-{key}"
     target = out_dir / (f"lib{name}.so" if shared else name)
     if target.exists():
@@ -80,12 +92,21 @@ class CLibrary:
         dptr = ctypes.POINTER(ctypes.c_double)
 
         class Options(ctypes.Structure):
-            _fields_ = [("rtol", ctypes.c_double), ("atol", ctypes.c_double), ("t_max", ctypes.c_double),
-                        ("h_init", ctypes.c_double), ("max_steps", ctypes.c_long)]
+            _fields_ = [
+                ("rtol", ctypes.c_double),
+                ("atol", ctypes.c_double),
+                ("t_max", ctypes.c_double),
+                ("h_init", ctypes.c_double),
+                ("max_steps", ctypes.c_long),
+            ]
 
         class Event(ctypes.Structure):
-            _fields_ = [("guard", ctypes.c_int), ("t", ctypes.c_double), ("steps", ctypes.c_long),
-                        ("events", ctypes.c_long)]
+            _fields_ = [
+                ("guard", ctypes.c_int),
+                ("t", ctypes.c_double),
+                ("steps", ctypes.c_long),
+                ("events", ctypes.c_long),
+            ]
 
         self.Options, self.Event = Options, Event
         L = self.lib
@@ -97,9 +118,15 @@ class CLibrary:
             ("status_message", [ctypes.c_int], ctypes.c_char_p),
             *[(f"guard_{g}", [dptr, dptr], ctypes.c_double) for g in guards],
             *[(f"reset_{g}", [dptr, dptr, dptr], None) for g in guards],
-            *([("section_map", [dptr, ctypes.POINTER(Options), dptr, dptr, ctypes.POINTER(Event)], ctypes.c_int),
-               ("to_section", [dptr, dptr, dptr], None), ("from_section", [dptr, dptr, dptr], None)]
-              if ns else []),
+            *(
+                [
+                    ("section_map", [dptr, ctypes.POINTER(Options), dptr, dptr, ctypes.POINTER(Event)], ctypes.c_int),
+                    ("to_section", [dptr, dptr, dptr], None),
+                    ("from_section", [dptr, dptr, dptr], None),
+                ]
+                if ns
+                else []
+            ),
         ]:
             f = getattr(L, f"{prefix}_{fn}")
             f.argtypes, f.restype = args, res
@@ -143,8 +170,9 @@ class CLibrary:
         out = np.empty(n_out)
         ev = self.Event()
         opt = self.options(**opts)
-        status = getattr(self.lib, f"{self.prefix}_{fn}")(pp, ctypes.byref(opt), xp, out.ctypes.data_as(self._dptr),
-                                                         ctypes.byref(ev))
+        status = getattr(self.lib, f"{self.prefix}_{fn}")(
+            pp, ctypes.byref(opt), xp, out.ctypes.data_as(self._dptr), ctypes.byref(ev)
+        )
         return out, ev.t, ev.guard, status
 
     def flow(self, x, p, **opts):

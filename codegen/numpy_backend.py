@@ -34,17 +34,22 @@ class _Emitter:
         self.p_index = {s: i for i, s in enumerate(system.params.symbols)}
         self.x_index = {s: i for i, s in enumerate(system.state)}
 
-    def function(self, name: str, doc: str, exprs, shape: tuple[int, ...] | None, inputs=("x",),
-                 scalar: bool = False) -> str:
+    def function(
+        self, name: str, doc: str, exprs, shape: tuple[int, ...] | None, inputs=("x",), scalar: bool = False
+    ) -> str:
         """A numpy function of ``(x, p)`` (or ``(s, p)``) returning ``exprs`` laid out as ``shape``."""
         arg = inputs[0]
         names = self.s_names if arg == "s" else self.x_names
-        index = ({c: i for i, c in enumerate(self.sys.section.coords)} if arg == "s" else self.x_index)
+        index = {c: i for i, c in enumerate(self.sys.section.coords)} if arg == "s" else self.x_index
         exprs = [sp.sympify(e) for e in exprs]
         check_free_symbols(exprs, set(names) | set(self.p_names), f"numpy emitter, {name}")
         used = set().union(*(e.free_symbols for e in exprs)) if exprs else set()
-        lines = [f"def {name}({arg}, p):", f'    """{doc}"""', f"    {arg} = numpy.asarray({arg}, dtype=float)",
-                 "    p = numpy.asarray(p, dtype=float)"]
+        lines = [
+            f"def {name}({arg}, p):",
+            f'    """{doc}"""',
+            f"    {arg} = numpy.asarray({arg}, dtype=float)",
+            "    p = numpy.asarray(p, dtype=float)",
+        ]
         for sym in sorted(used & set(names), key=lambda s: index[s]):
             lines.append(f"    {names[sym]} = {arg}[..., {index[sym]}]")
         for sym in sorted(used & set(self.p_names), key=lambda s: self.p_index[s]):
@@ -54,8 +59,10 @@ class _Emitter:
         lines.append('    with numpy.errstate(invalid="ignore", divide="ignore"):')
         body = [f"{t} = {self.printer.doprint(e)}" for t, e in temps]
         if scalar:
-            body.append(f"return numpy.broadcast_to({self.printer.doprint(reduced[0])}, "
-                        f"numpy.broadcast_shapes({arg}.shape[:-1], p.shape[:-1])) * 1.0")
+            body.append(
+                f"return numpy.broadcast_to({self.printer.doprint(reduced[0])}, "
+                f"numpy.broadcast_shapes({arg}.shape[:-1], p.shape[:-1])) * 1.0"
+            )
         else:
             body.append(f"out = numpy.empty(numpy.broadcast_shapes({arg}.shape[:-1], p.shape[:-1]) + {shape!r})")
             for flat, e in enumerate(reduced):
@@ -78,8 +85,10 @@ class _Emitter:
             parts.append(f"  {i}: {doc}")
         parts.append("Parameters ``p[..., j]`` (name -> symbol of the derivation):")
         for j, prm in enumerate(s.params):
-            parts.append(f"  {j}: {prm.name} -> {prm.symbol} ({prm.seed_notation or prm.symbol}): {prm.meaning}; "
-                         f"{prm.domain.describe()}")
+            parts.append(
+                f"  {j}: {prm.name} -> {prm.symbol} ({prm.seed_notation or prm.symbol}): {prm.meaning}; "
+                f"{prm.domain.describe()}"
+            )
         parts.append("Guards (event when direction*g goes from <= 0 to > 0; then the reset applies):")
         for k, g in enumerate(s.guards):
             parts.append(f"  {k}: {g.name} (direction {g.direction:+d}): {g.doc}")
@@ -102,21 +111,31 @@ class _Emitter:
         parts.append(self.function("rhs", "Right-hand side x' = f(x, p).", list(s.rhs), (nx,)))
         parts.append(self.function("rhs_jacobian", "df/dx, shape (..., nx, nx).", list(s.rhs_jacobian), (nx, nx)))
         if s.energy is not None:
-            parts.append(self.function("energy", "Total mechanical energy (nondimensional).", [s.energy], None,
-                                       scalar=True))
+            parts.append(
+                self.function("energy", "Total mechanical energy (nondimensional).", [s.energy], None, scalar=True)
+            )
         for g in s.guards:
             grad = sp.Matrix([g.expr]).jacobian(list(s.state))
             parts.append(self.function(f"guard_{g.name}", f"Guard `{g.name}`: {g.doc}", [g.expr], None, scalar=True))
-            parts.append(self.function(f"guard_{g.name}_grad", "Gradient of the guard, shape (..., nx).",
-                                       list(grad), (nx,)))
-            parts.append(self.function(f"guard_{g.name}_rate", "dg/dt along the flow.", [s.guard_rate(g)], None,
-                                       scalar=True))
+            parts.append(
+                self.function(f"guard_{g.name}_grad", "Gradient of the guard, shape (..., nx).", list(grad), (nx,))
+            )
+            parts.append(
+                self.function(f"guard_{g.name}_rate", "dg/dt along the flow.", [s.guard_rate(g)], None, scalar=True)
+            )
             armed = g.armed if g.armed is not None else sp.S.One
-            parts.append(self.function(f"armed_{g.name}", "The event counts only where this is > 0.", [armed],
-                                       None, scalar=True))
+            parts.append(
+                self.function(f"armed_{g.name}", "The event counts only where this is > 0.", [armed], None, scalar=True)
+            )
             parts.append(self.function(f"reset_{g.name}", "State just after the reset.", list(g.reset), (nx,)))
-            parts.append(self.function(f"reset_{g.name}_jacobian", "d(reset)/dx, shape (..., nx, nx).",
-                                       list(g.reset.jacobian(list(s.state))), (nx, nx)))
+            parts.append(
+                self.function(
+                    f"reset_{g.name}_jacobian",
+                    "d(reset)/dx, shape (..., nx, nx).",
+                    list(g.reset.jacobian(list(s.state))),
+                    (nx, nx),
+                )
+            )
         names = [g.name for g in s.guards]
         parts.append(f"GUARD_FUNCTIONS = ({''.join(f'guard_{n}, ' for n in names)})")
         parts.append(f"GUARD_GRADIENTS = ({''.join(f'guard_{n}_grad, ' for n in names)})")
@@ -127,14 +146,35 @@ class _Emitter:
         if s.section is not None:
             sec = s.section
             ns = len(sec.coords)
-            parts.append(self.function("to_section", "Section coordinates of a post-event state.",
-                                       list(sec.to_section), (ns,)))
-            parts.append(self.function("to_section_jacobian", "d(to_section)/dx, shape (..., ns, nx).",
-                                       list(sec.to_section.jacobian(list(s.state))), (ns, nx)))
-            parts.append(self.function("from_section", "State on the section from section coordinates.",
-                                       list(sec.from_section), (nx,), inputs=("s",)))
-            parts.append(self.function("from_section_jacobian", "d(from_section)/ds, shape (..., nx, ns).",
-                                       list(sec.from_section.jacobian(list(sec.coords))), (nx, ns), inputs=("s",)))
+            parts.append(
+                self.function("to_section", "Section coordinates of a post-event state.", list(sec.to_section), (ns,))
+            )
+            parts.append(
+                self.function(
+                    "to_section_jacobian",
+                    "d(to_section)/dx, shape (..., ns, nx).",
+                    list(sec.to_section.jacobian(list(s.state))),
+                    (ns, nx),
+                )
+            )
+            parts.append(
+                self.function(
+                    "from_section",
+                    "State on the section from section coordinates.",
+                    list(sec.from_section),
+                    (nx,),
+                    inputs=("s",),
+                )
+            )
+            parts.append(
+                self.function(
+                    "from_section_jacobian",
+                    "d(from_section)/ds, shape (..., nx, ns).",
+                    list(sec.from_section.jacobian(list(sec.coords))),
+                    (nx, ns),
+                    inputs=("s",),
+                )
+            )
         else:
             parts.append("to_section = to_section_jacobian = from_section = from_section_jacobian = None\n")
         parts.append("\n")

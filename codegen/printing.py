@@ -64,8 +64,24 @@ class NumpyPrinter(NumPyPrinter):
 
 def identifier(name: str, taken: set[str], fallback: str) -> str:
     """A valid, unused Python/C identifier for ``name`` (``fallback`` if ``name`` is not one)."""
-    reserved = {"numpy", "functools", "x", "p", "s", "out", "shape", "int", "double", "float", "const",
-                "return", "static", "struct", "void", "NAN"}
+    reserved = {
+        "numpy",
+        "functools",
+        "x",
+        "p",
+        "s",
+        "out",
+        "shape",
+        "int",
+        "double",
+        "float",
+        "const",
+        "return",
+        "static",
+        "struct",
+        "void",
+        "NAN",
+    }
     cand = name if name.isidentifier() and not keyword.iskeyword(name) else fallback
     while cand in taken or cand in reserved or cand.startswith("pdtk_"):
         cand = cand + "_"

@@ -34,8 +34,9 @@ class ModelReport:
     written: list[str]
 
 
-def regenerate(models: Iterable[str], root: Path, check: bool,
-               progress: Callable[[str], None] | None = None) -> list[ModelReport]:
+def regenerate(
+    models: Iterable[str], root: Path, check: bool, progress: Callable[[str], None] | None = None
+) -> list[ModelReport]:
     """Render every model; with ``check`` only compare, else write files that differ (atomically)."""
     reports = []
     for name in models:

@@ -70,6 +70,7 @@ class HybridSystem:
     guards: tuple[Guard, ...]
     section: Section | None = None
     energy: sp.Expr | None = None
+    eom: object | None = None  # the EquationsOfMotion it came from (mass matrix, forcing)
     state_doc: tuple[str, ...] = ()
     notes: tuple[str, ...] = ()
 
@@ -110,8 +111,9 @@ class HybridSystem:
         for where, e in exprs:
             extra = e.free_symbols - allowed
             if extra:
-                raise ValueError(f"{self.name}: {where} has symbols that are neither state nor parameter: "
-                                 f"{sorted(map(str, extra))}")
+                raise ValueError(
+                    f"{self.name}: {where} has symbols that are neither state nor parameter: {sorted(map(str, extra))}"
+                )
         if self.section is not None:
             extra = self.section.from_section.free_symbols - set(self.section.coords) - set(self.param_symbols)
             if extra:

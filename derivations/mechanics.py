@@ -22,8 +22,15 @@ import sympy as sp
 from sympy.physics import mechanics as me
 
 __all__ = [
-    "Kinematics", "MechanicalSystem", "EquationsOfMotion", "Conservation", "ImpactMap",
-    "equations_of_motion", "energy", "impact_map", "planar_rotation",
+    "Kinematics",
+    "MechanicalSystem",
+    "EquationsOfMotion",
+    "Conservation",
+    "ImpactMap",
+    "equations_of_motion",
+    "energy",
+    "impact_map",
+    "planar_rotation",
 ]
 
 
@@ -93,8 +100,9 @@ class EquationsOfMotion:
         return sp.Matrix([*self.u, *self.accelerations()])
 
     def subs(self, mapping: dict) -> EquationsOfMotion:
-        return EquationsOfMotion(self.q, self.u, self.mass_matrix.subs(mapping), self.forcing.subs(mapping),
-                                 self.method)
+        return EquationsOfMotion(
+            self.q, self.u, self.mass_matrix.subs(mapping), self.forcing.subs(mapping), self.method
+        )
 
 
 def _time_symbols(system: MechanicalSystem, suffix: str = ""):
@@ -129,8 +137,7 @@ def _gravity_loads(kin: Kinematics):
     return [(b.masscenter, b.mass * kin.gravity) for b in kin.bodies.values()]
 
 
-def equations_of_motion(system: MechanicalSystem, method: str = "kane",
-                        dimensional: bool = False) -> EquationsOfMotion:
+def equations_of_motion(system: MechanicalSystem, method: str = "kane", dimensional: bool = False) -> EquationsOfMotion:
     """Derive ``M(q) u' = F(q, u)`` (with ``q' = u``) by Kane's or Lagrange's method.
 
     The two methods are independent algorithms on the same description; tests check they agree.
@@ -217,8 +224,12 @@ def _angular_momentum(kin: Kinematics, names: Sequence[str], point: me.Point) ->
     return total
 
 
-def impact_map(system: MechanicalSystem, relabel: Callable[[Sequence[sp.Expr]], Sequence[sp.Expr]],
-               conservation: Sequence[Conservation], dimensional: bool = False) -> ImpactMap:
+def impact_map(
+    system: MechanicalSystem,
+    relabel: Callable[[Sequence[sp.Expr]], Sequence[sp.Expr]],
+    conservation: Sequence[Conservation],
+    dimensional: bool = False,
+) -> ImpactMap:
     """Derive the velocity jump of a plastic impact from conservation of angular momentum.
 
     ``relabel(q)`` gives the post-impact coordinates of the same physical configuration (the new
@@ -280,8 +291,13 @@ class ImpulseForm:
     relabel_jacobian: sp.Matrix  # d q+ / d q: maps post-impact velocities to the new labelling
 
 
-def impulse_form(system: MechanicalSystem, relabel: Callable[[Sequence[sp.Expr]], Sequence[sp.Expr]],
-                 contact: str, spatial: bool = False, dimensional: bool = False) -> ImpulseForm:
+def impulse_form(
+    system: MechanicalSystem,
+    relabel: Callable[[Sequence[sp.Expr]], Sequence[sp.Expr]],
+    contact: str,
+    spatial: bool = False,
+    dimensional: bool = False,
+) -> ImpulseForm:
     """Impulse-momentum description of an impact at the named ``contact`` point.
 
     An independent route to the impact map (Hurmuzlu-Marghitu; Westervelt-Grizzle): the same
@@ -294,8 +310,9 @@ def impulse_form(system: MechanicalSystem, relabel: Callable[[Sequence[sp.Expr]]
     frame = me.ReferenceFrame("N")
     fixed = _fixed_origin(frame, "F")
     origin = fixed.locatenew("O", sum((b * getattr(frame, a) for b, a in zip(base_t, axes)), me.Vector(0)))
-    origin.set_vel(frame, sum((b.diff(me.dynamicsymbols._t) * getattr(frame, a) for b, a in zip(base_t, axes)),
-                              me.Vector(0)))
+    origin.set_vel(
+        frame, sum((b.diff(me.dynamicsymbols._t) * getattr(frame, a) for b, a in zip(base_t, axes)), me.Vector(0))
+    )
     kin = system.build(q_t, frame, origin)
     t = me.dynamicsymbols._t
     qe_t = [*base_t, *q_t]
@@ -324,7 +341,7 @@ def solve_impulse(form: ImpulseForm, u_minus: Sequence[sp.Expr]) -> sp.Matrix:
     lhs = sp.Matrix(sp.BlockMatrix([[m, -j.T], [j, sp.zeros(k, k)]]))
     rhs = sp.Matrix([*(m * qd_minus), *([0] * k)])
     sol = lhs.LUsolve(rhs)
-    qd_plus = sol[nb:len(form.coordinates), :]
+    qd_plus = sol[nb : len(form.coordinates), :]
     return (form.relabel_jacobian * qd_plus).applyfunc(sp.simplify)
 
 

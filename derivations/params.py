@@ -147,8 +147,13 @@ class Params(Mapping[str, float]):
         return self._pset.resolve({**self._values, **changes})
 
 
-_BINOPS = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul, ast.Div: operator.truediv,
-           ast.Pow: operator.pow}
+_BINOPS = {
+    ast.Add: operator.add,
+    ast.Sub: operator.sub,
+    ast.Mult: operator.mul,
+    ast.Div: operator.truediv,
+    ast.Pow: operator.pow,
+}
 _NAMES = {"pi": math.pi, "e": math.e}
 
 
@@ -161,8 +166,7 @@ def parse_number(text: str) -> float:
     def ev(node: ast.AST) -> float:
         if isinstance(node, ast.Expression):
             return ev(node.body)
-        if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) and not isinstance(
-                node.value, bool):
+        if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)) and not isinstance(node.value, bool):
             return float(node.value)
         if isinstance(node, ast.Name) and node.id in _NAMES:
             return _NAMES[node.id]
@@ -241,8 +245,10 @@ class ParamSet:
             for c in self.constraints:
                 if not bool(c.condition.subs(values_by_symbol)):
                     got = ", ".join(f"{n}={out[n]!r}" for n in c.names)
-                    problems.append(f"parameters {', '.join('`' + n + '`' for n in c.names)} must satisfy "
-                                    f"{c.description}; got {got}")
+                    problems.append(
+                        f"parameters {', '.join('`' + n + '`' for n in c.names)} must satisfy "
+                        f"{c.description}; got {got}"
+                    )
         if problems:
             raise ParameterError(problems)
         return Params(self, out)

@@ -60,14 +60,33 @@ m, l, g, I_C = sp.symbols("m l g I_C", positive=True)
 PARAMS = ParamSet(
     model="rimless_wheel_2d",
     params=(
-        Param("n", n, "number of spokes", 6, Domain(low=3, integer=True), "n",
-              SeedRef("6", "Ch. 2, Figs 2.5-2.29 (canonical case)")),
-        Param("slope", alpha, "ramp angle, rad", math.pi / 15,
-              Domain(low=0.0, high=math.pi / 2, high_open=True, high_text="pi/2"), "α",
-              SeedRef("pi/15", "Ch. 2, Figs 2.5-2.11")),
-        Param("inertia", J2, "central inertia I_C/(m l^2)", 0.5,
-              Domain(low=0.0, high=1.0), "2J",
-              SeedRef("0.5", "Ch. 2, eq. 2.3 and all figures (uniform disk)")),
+        Param(
+            "n",
+            n,
+            "number of spokes",
+            6,
+            Domain(low=3, integer=True),
+            "n",
+            SeedRef("6", "Ch. 2, Figs 2.5-2.29 (canonical case)"),
+        ),
+        Param(
+            "slope",
+            alpha,
+            "ramp angle, rad",
+            math.pi / 15,
+            Domain(low=0.0, high=math.pi / 2, high_open=True, high_text="pi/2"),
+            "α",
+            SeedRef("pi/15", "Ch. 2, Figs 2.5-2.11"),
+        ),
+        Param(
+            "inertia",
+            J2,
+            "central inertia I_C/(m l^2)",
+            0.5,
+            Domain(low=0.0, high=1.0),
+            "2J",
+            SeedRef("0.5", "Ch. 2, eq. 2.3 and all figures (uniform disk)"),
+        ),
     ),
 )
 # inertia <= 1: every mass element lies within the spoke radius l, so I_C <= m l^2 (Sec. 2.6.3).
@@ -109,12 +128,16 @@ def _planar_normal(kin: Kinematics) -> me.Vector:
 @functools.cache
 def impacts():
     """Impact maps of a downhill and an uphill support transfer (eqs 2.4-2.7)."""
-    down = impact_map(MECHANICS, lambda q: [q[0] - BETA],
-                      [Conservation(("wheel",), "next", ("wheel",), "origin", _planar_normal,
-                                    "H about the new contact B (eq. 2.5)")])
-    up = impact_map(MECHANICS, lambda q: [q[0] + BETA],
-                    [Conservation(("wheel",), "prev", ("wheel",), "origin", _planar_normal,
-                                  "H about the new (uphill) contact")])
+    down = impact_map(
+        MECHANICS,
+        lambda q: [q[0] - BETA],
+        [Conservation(("wheel",), "next", ("wheel",), "origin", _planar_normal, "H about the new contact B (eq. 2.5)")],
+    )
+    up = impact_map(
+        MECHANICS,
+        lambda q: [q[0] + BETA],
+        [Conservation(("wheel",), "prev", ("wheel",), "origin", _planar_normal, "H about the new (uphill) contact")],
+    )
     return down, up
 
 
@@ -142,23 +165,41 @@ def _build() -> HybridSystem:
     mu_raw = down.matrix[0, 0]
     dead_stop = sp.Piecewise((mu_raw, mu_raw > 0), (0, True))  # Sec. 2.6.3: mu <= 0 stops the wheel
     guards = (
-        Guard("downhill", h_next, -1, sp.Matrix([down.q_plus[0], dead_stop * omega]),
-              "next spoke tip reaches the ramp (theta = alpha + pi/n); support moves downhill"),
-        Guard("uphill", h_prev, -1, sp.Matrix([up.q_plus[0], dead_stop * omega]),
-              "previous spoke tip reaches the ramp (theta = alpha - pi/n); support moves uphill"),
+        Guard(
+            "downhill",
+            h_next,
+            -1,
+            sp.Matrix([down.q_plus[0], dead_stop * omega]),
+            "next spoke tip reaches the ramp (theta = alpha + pi/n); support moves downhill",
+        ),
+        Guard(
+            "uphill",
+            h_prev,
+            -1,
+            sp.Matrix([up.q_plus[0], dead_stop * omega]),
+            "previous spoke tip reaches the ramp (theta = alpha - pi/n); support moves uphill",
+        ),
     )
     section = Section(
         coords=(z,),
         to_section=sp.Matrix([omega * sp.Abs(omega)]),
-        from_section=sp.Matrix([
-            sp.Piecewise((alpha - sp.pi / n, z >= 0), (alpha + sp.pi / n, True)),
-            sp.Piecewise((sp.sqrt(z), z >= 0), (-sp.sqrt(-z), True)),
-        ]),
+        from_section=sp.Matrix(
+            [
+                sp.Piecewise((alpha - sp.pi / n, z >= 0), (alpha + sp.pi / n, True)),
+                sp.Piecewise((sp.sqrt(z), z >= 0), (-sp.sqrt(-z), True)),
+            ]
+        ),
         doc="z = theta'^2 sgn(theta') just after a collision (eq. 2.20); z >= 0 at theta = alpha - pi/n",
     )
     return HybridSystem(
-        name="rimless_wheel_2d", params=PARAMS, state=STATE, rhs=rhs, guards=guards, section=section,
+        name="rimless_wheel_2d",
+        params=PARAMS,
+        state=STATE,
+        rhs=rhs,
+        guards=guards,
+        section=section,
         energy=energy(MECHANICS),
+        eom=eom,
         state_doc=("theta: stance-spoke angle from the vertical, rad", "omega: theta' = d theta/d tau"),
         notes=("tau = t sqrt(g/l); lambda^2 = 1/(2J+1)",),
     )
@@ -196,6 +237,7 @@ class ClosedForms:
         # Kinetic energy as a function of speed^2 (for the energy balance, Sec. 2.10).
         self.kinetic = sp.Lambda(w2, sp.simplify((e - e.subs(omega, 0)).subs(omega, sp.sqrt(w2))))
         self.potential = sp.Lambda(th_start, e.subs({omega: 0, theta: th_start}))
+
         # Pass thresholds: the wheel crosses the stance interval iff speed^2 stays positive, i.e. its
         # energy exceeds the pseudo-potential maximum over I (theta = 0 if 0 in I, else theta0).
         def threshold(start, barrier):
@@ -205,20 +247,26 @@ class ClosedForms:
         self.up_z = -threshold(th1, 0)
         self.dn_theta_dot, self.up_theta_dot = sp.sqrt(self.dn_z), -sp.sqrt(-self.up_z)  # eqs 2.17-2.18
         shallow = alpha <= sp.pi / n  # 0 in I: the barrier is the vertical; else it is theta0 itself
-        self.pass_dn = sp.Piecewise((self.dn_z, shallow), (threshold(th0, th0), True))
-        self.pass_up = sp.Piecewise((self.up_z, shallow), (-threshold(th1, th0), True))
-        # Gain of speed^2 over one step (c = 4 lambda^2 sin(alpha) sin(pi/n)).
+        # Gain of speed^2 over one step (c = 4 lambda^2 sin(alpha) sin(pi/n)); on steep slopes the
+        # uphill pass threshold -threshold(th1, th0) is exactly -c.
         self.c = sp.simplify(sp.expand_trig(sp.simplify(self.speed2(th0, w2, th1) - w2)))
+        if sp.simplify(threshold(th1, th0) - self.c) != 0:
+            raise RuntimeError("derivation inconsistency: steep uphill threshold is not -c")
         self.branch_pass = mu2 * (z + self.c)  # eq. 2.25 (1)
         self.branch_rock = -mu2 * z  # eq. 2.25 (2)
-        steep = alpha > sp.pi / n
-        self.return_map = sp.Piecewise(
-            (self.branch_pass, (z > self.pass_dn) | (steep & (z >= 0))),
-            (self.branch_rock, (z >= 0) & (z < self.pass_dn)),
-            (self.branch_rock, (z < 0) & (z > self.pass_up)),
-            (self.branch_pass, z < self.pass_up),
-            (sp.nan, True),  # z = dn z, up z: vertical in infinite time; z = -c (alpha > pi/n): grazing
+        # Shallow slopes (0 in I): pass iff beyond the separatrices. Steep slopes: every downhill
+        # start passes; an uphill start passes iff z < -c (else it turns back: FLAG-1).
+        undefined = (sp.nan, True)  # z = dn z, up z: vertical in infinite time; z = -c steep: grazing
+        self.return_map_shallow = sp.Piecewise(
+            (self.branch_pass, z > self.dn_z),
+            (self.branch_rock, (z > self.up_z) & (z < self.dn_z)),
+            (self.branch_pass, z < self.up_z),
+            undefined,
         )
+        self.return_map_steep = sp.Piecewise(
+            (self.branch_pass, z >= 0), (self.branch_rock, z > -self.c), (self.branch_pass, z < -self.c), undefined
+        )
+        self.return_map = sp.Piecewise((self.return_map_shallow, shallow), (self.return_map_steep, True))
         # Fixed points (2.26) and multipliers (2.27).
         self.z_lc = sp.simplify(sp.solve(sp.Eq(z, self.branch_pass.subs(self.mu_eff, self.mu)), z)[0])
         self.z_stop = sp.S.Zero
@@ -227,8 +275,11 @@ class ClosedForms:
         self.theta_dot_lc = sp.sqrt(self.z_lc)
         # Critical slope (2.28)-(2.29): the limit cycle exists iff lc z* > dn z  <=>  g < 0.
         self.g = sp.simplify(-(self.z_lc - self.dn_z) / (2 * self.lambda2))
-        self.g_seed = (1 - sp.cos(sp.pi / n) * sp.cos(alpha)
-                       - (1 + self.mu**2) / (1 - self.mu**2) * sp.sin(sp.pi / n) * sp.sin(alpha))
+        self.g_seed = (
+            1
+            - sp.cos(sp.pi / n) * sp.cos(alpha)
+            - (1 + self.mu**2) / (1 - self.mu**2) * sp.sin(sp.pi / n) * sp.sin(alpha)
+        )
         # Special sequences (App. C): backward orbits under the pass branch, z -> z/mu^2 - c.
         k, mm = sp.symbols("k m", integer=True, nonnegative=True)
         self.m = mm
@@ -248,11 +299,47 @@ class ClosedForms:
         self.linear_theta_dot_lc = sp.sqrt(4 * alpha * (sp.pi / n) * self.mu**2 * self.lambda2 / (1 - self.mu**2))
         self.linear_alpha_c = (sp.pi / n) * (1 - self.mu) / (1 + self.mu)  # eq. 2.80
 
+    def in_seed_variables(self, expr: sp.Expr) -> sp.Expr:
+        """``expr`` written with lambda^2 and mu instead of 2J and cos(2 pi/n) (the seed's notation)."""
+        lam2, mu = sp.Symbol("lambda^2", positive=True), sp.Symbol("mu")
+        out = sp.sympify(expr).subs(J2, 1 / lam2 - 1)
+        out = out.subs(sp.cos(2 * sp.pi / n), 1 + (mu - 1) / lam2)
+        return out.applyfunc(sp.simplify) if isinstance(out, sp.MatrixBase) else sp.simplify(sp.factor(out))
+
+    def summary(self) -> dict[str, sp.Expr]:
+        """The closed forms ``pdtk derive`` prints (in lambda^2, mu), in the seed's order."""
+        return {k: self.in_seed_variables(v) for k, v in self._summary().items()}
+
+    def _summary(self) -> dict[str, sp.Expr]:
+        return {
+            "lambda^2 (eq. 2.3)": self.lambda2,
+            "mu (eq. 2.8)": self.mu,
+            "dn z (eq. 2.21)": self.dn_z,
+            "up z (eq. 2.21)": self.up_z,
+            "c = step gain of z": self.c,
+            "P(z), alpha <= pi/n (eq. 2.25)": self.return_map_shallow,
+            "P(z), alpha > pi/n (eq. 2.25 corrected: uphill starts with -c < z < 0 turn back)": self.return_map_steep,
+            "lc z* (eq. 2.26)": self.z_lc,
+            "DP(lc z*) (eq. 2.27)": self.multiplier_lc,
+            "DP(stp z*) (eq. 2.27)": self.multiplier_stop,
+            "g(alpha) < 0 <=> limit cycle (eq. 2.29)": self.g,
+            "dn z_m (eq. C.8)": self.dn_z_m,
+            "up z_m (eq. C.10)": self.up_z_m,
+            "up zbar (App. C)": self.up_zbar,
+            "up zbar_m (eq. C.12)": self.up_zbar_m,
+            "KE lost per collision (eq. 2.49)": self.dKE,
+            "PE released per step (eq. 2.50)": self.dPE,
+            "alpha_c, linear analysis (eq. 2.80)": self.linear_alpha_c,
+        }
+
     # -- numeric evaluation -----------------------------------------------------------------
     @staticmethod
     def subs(params) -> dict:
-        return {n: sp.Integer(int(params["n"])), alpha: sp.Float(params["slope"], 40),
-                J2: sp.Float(params["inertia"], 40)}
+        return {
+            n: sp.Integer(int(params["n"])),
+            alpha: sp.Float(params["slope"], 40),
+            J2: sp.Float(params["inertia"], 40),
+        }
 
     def evaluate(self, expr: sp.Expr, params, digits: int = 30, **extra) -> mpmath.mpf:
         """Evaluate ``expr`` at ``params`` and extra symbols given by name (``z=...``, ``m=...``)."""
@@ -313,7 +400,9 @@ class ClosedForms:
             else:
                 variation = pre - th_dot
             return {
-                "z": zs, "theta_dot": th_dot, "period": dtau,
+                "z": zs,
+                "theta_dot": th_dot,
+                "period": dtau,
                 "v_avg": 2 * mpmath.pi / nv / dtau,  # eq. 2.63
                 "vdot_avg": (1 - mu) / mu * th_dot / dtau,  # eq. 2.64 (net change, as printed)
                 "mean_abs_accel": variation / dtau,  # (1/dtau) * integral |theta''| dtau
@@ -370,13 +459,26 @@ def guesses(params) -> list[Guess]:
     if lc_exists:
         zs = float(cf.evaluate(cf.z_lc.subs(cf.mu, cf.mu_eff), params)) if mu > 0 else 0.0
         lc = cf.limit_cycle(params) if mu > 0 else None
-        out.append(Guess("limit_cycle", (zs,), "steady rolling (eq. 2.26)",
-                         {"z": zs, "multipliers": [max(mu, 0.0) ** 2],
-                          **({"period": float(lc["period"])} if lc else {})},
-                         jacobian="variational" if zs > 0 else "fd"))
+        out.append(
+            Guess(
+                "limit_cycle",
+                (zs,),
+                "steady rolling (eq. 2.26)",
+                {"z": zs, "multipliers": [max(mu, 0.0) ** 2], **({"period": float(lc["period"])} if lc else {})},
+                jacobian="variational" if zs > 0 else "fd",
+            )
+        )
     if a < math.pi / nv:
-        out.append(Guess("stop", (0.0,), "at rest on two spokes (eq. 2.26)",
-                         {"z": 0.0, "multipliers": [-(max(mu, 0.0) ** 2)]}, has_period=False, jacobian="fd"))
+        out.append(
+            Guess(
+                "stop",
+                (0.0,),
+                "at rest on two spokes (eq. 2.26)",
+                {"z": 0.0, "multipliers": [-(max(mu, 0.0) ** 2)]},
+                has_period=False,
+                jacobian="fd",
+            )
+        )
     return out
 
 

@@ -23,8 +23,15 @@ class NewtonResult:
     message: str
 
 
-def newton(residual: Callable[[np.ndarray], np.ndarray], jacobian: Callable[[np.ndarray], np.ndarray], x0,
-           *, tol: float = 1e-12, max_iter: int = 50, max_backtracks: int = 30) -> NewtonResult:
+def newton(
+    residual: Callable[[np.ndarray], np.ndarray],
+    jacobian: Callable[[np.ndarray], np.ndarray],
+    x0,
+    *,
+    tol: float = 1e-12,
+    max_iter: int = 50,
+    max_backtracks: int = 30,
+) -> NewtonResult:
     """Solve ``residual(x) = 0`` by Newton's method with backtracking on ``|residual|``.
 
     ``residual`` may raise ``FloatingPointError`` (e.g. the map failed); such a trial point is

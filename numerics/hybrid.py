@@ -60,14 +60,19 @@ class MapResult:
         return self.status == "ok"
 
 
-def _events(system: NumericSystem, p, nx: int, skip: set[int]):
+def _events(system: NumericSystem, p, nx: int, skip: set[int], x0):
+    """scipy event functions; a guard within rounding of zero at the segment start is shifted to
+    exactly zero there, so a reset landing 1e-16 on the far side does not hide the next crossing."""
     out = []
+    tiny = 64 * np.finfo(float).eps * max(1.0, float(np.max(np.abs(x0))))
     for g in system.guards:
         if g.index in skip:
             continue
+        g_start = float(g.value(x0, p))
+        offset = g_start if abs(g_start) <= tiny else 0.0
 
-        def ev(t, y, g=g):  # bind g now (late-binding closures)
-            return float(g.value(y[:nx], p))
+        def ev(t, y, g=g, offset=offset):  # bind now (late-binding closures)
+            return float(g.value(y[:nx], p)) - offset
 
         ev.terminal = True
         ev.direction = g.direction
@@ -76,9 +81,19 @@ def _events(system: NumericSystem, p, nx: int, skip: set[int]):
     return out
 
 
-def flow_to_event(system: NumericSystem, x0, p, *, rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
-                  t_max: float = 1000.0, variational: bool = False, method: str = "DOP853",
-                  dense: bool = False, max_events: int = 10_000) -> FlowResult:
+def flow_to_event(
+    system: NumericSystem,
+    x0,
+    p,
+    *,
+    rtol: float = DEFAULT_RTOL,
+    atol: float = DEFAULT_ATOL,
+    t_max: float = 1000.0,
+    variational: bool = False,
+    method: str = "DOP853",
+    dense: bool = False,
+    max_events: int = 10_000,
+) -> FlowResult:
     """Integrate from ``x0`` until a terminal guard fires; non-terminal guards reset and continue.
 
     With ``variational=True`` the state-transition matrix is integrated alongside; for a
@@ -102,19 +117,37 @@ def flow_to_event(system: NumericSystem, x0, p, *, rtol: float = DEFAULT_RTOL, a
     first_step = None
     for _ in range(max_events):
         y0 = x if not variational else np.concatenate([x, phi.ravel()])
-        events = _events(system, p, nx, skip)
-        sol = solve_ivp(fun, (t0, t_max), y0, method=method, rtol=rtol, atol=atol, events=events,
-                        dense_output=False, first_step=first_step)
+        events = _events(system, p, nx, skip, x)
+        sol = solve_ivp(
+            fun,
+            (t0, t_max),
+            y0,
+            method=method,
+            rtol=rtol,
+            atol=atol,
+            events=events,
+            dense_output=False,
+            first_step=first_step,
+        )
         if dense:
             ts.append(sol.t)
             xs.append(sol.y[:nx].T)
         if sol.status == -1:
-            return FlowResult("failed", sol.message, float(sol.t[-1]), -1, sol.y[:nx, -1], None,
-                              *_samples(ts, xs, dense), events=log)
+            return FlowResult(
+                "failed", sol.message, float(sol.t[-1]), -1, sol.y[:nx, -1], None, *_samples(ts, xs, dense), events=log
+            )
         fired = [(te[0], ev.guard, ye[0]) for te, ev, ye in zip(sol.t_events, events, sol.y_events) if len(te)]
         if not fired:
-            return FlowResult("no_event", f"no event before t_max = {t_max}", float(sol.t[-1]), -1,
-                              sol.y[:nx, -1], None, *_samples(ts, xs, dense), events=log)
+            return FlowResult(
+                "no_event",
+                f"no event before t_max = {t_max}",
+                float(sol.t[-1]),
+                -1,
+                sol.y[:nx, -1],
+                None,
+                *_samples(ts, xs, dense),
+                events=log,
+            )
         t_ev, k, y_ev = min(fired, key=lambda f: f[0])
         g = system.guards[k]
         x_minus = y_ev[:nx]
@@ -141,8 +174,7 @@ def flow_to_event(system: NumericSystem, x0, p, *, rtol: float = DEFAULT_RTOL, a
         if variational:
             phi = reset_jacobian_with_saltation(system, k, x_minus, p) @ phi_ev
         x, t0 = np.asarray(x_plus, dtype=float), t_ev
-    return FlowResult("failed", f"more than {max_events} events", t0, -1, x, None, *_samples(ts, xs, dense),
-                      events=log)
+    return FlowResult("failed", f"more than {max_events} events", t0, -1, x, None, *_samples(ts, xs, dense), events=log)
 
 
 def _samples(ts, xs, dense):
@@ -216,8 +248,17 @@ def jacobian_fd(fn, s, step: float = 1e-6) -> np.ndarray:
     return np.column_stack(cols)
 
 
-def simulate(system: NumericSystem, x0, p, *, n_events: int, rtol: float = DEFAULT_RTOL,
-             atol: float = DEFAULT_ATOL, t_max_per_event: float = 1000.0, dense: bool = True):
+def simulate(
+    system: NumericSystem,
+    x0,
+    p,
+    *,
+    n_events: int,
+    rtol: float = DEFAULT_RTOL,
+    atol: float = DEFAULT_ATOL,
+    t_max_per_event: float = 1000.0,
+    dense: bool = True,
+):
     """Run ``n_events`` terminal events (each followed by its reset); returns samples and events.
 
     Returns ``(t, x, events, status)`` with ``events`` a list of ``(t, guard, x_minus, x_plus)``

@@ -26,8 +26,9 @@ class Orbit:
         return self.points[-1]
 
 
-def iterate(step: Callable[[float], float], s0: float, *, max_iter: int = 100_000, tol: float = 1e-13,
-            keep: int | None = None) -> Orbit:
+def iterate(
+    step: Callable[[float], float], s0: float, *, max_iter: int = 100_000, tol: float = 1e-13, keep: int | None = None
+) -> Orbit:
     """Iterate a scalar map until successive iterates agree to ``tol`` (relative to max(1, |s|))."""
     pts = [float(s0)]
     s = float(s0)
@@ -42,8 +43,9 @@ def iterate(step: Callable[[float], float], s0: float, *, max_iter: int = 100_00
     return Orbit(pts, False, s)
 
 
-def bisect_boundary(outcome: Callable[[float], object], lo: float, hi: float, *, tol: float = 1e-14,
-                    max_iter: int = 2000) -> float:
+def bisect_boundary(
+    outcome: Callable[[float], object], lo: float, hi: float, *, tol: float = 1e-14, max_iter: int = 2000
+) -> float:
     """The point in ``[lo, hi]`` where ``outcome`` switches value (``outcome(lo) != outcome(hi)``).
 
     Stops when the bracket is below ``tol`` relative to the point (so tiny boundaries are resolved).
@@ -63,8 +65,9 @@ def bisect_boundary(outcome: Callable[[float], object], lo: float, hi: float, *,
     return 0.5 * (lo + hi)
 
 
-def solve_scalar(f: Callable[[float], float], x0: float, x1: float, *, tol: float = 1e-14,
-                 max_iter: int = 100) -> float:
+def solve_scalar(
+    f: Callable[[float], float], x0: float, x1: float, *, tol: float = 1e-14, max_iter: int = 100
+) -> float:
     """Secant iteration for ``f(x) = 0`` from ``x0, x1`` (for smooth branches of a map)."""
     f0, f1 = f(x0), f(x1)
     for _ in range(max_iter):

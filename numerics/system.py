@@ -37,10 +37,20 @@ class NumericSystem:
         self.nx = module.NX
         self.param_names = tuple(module.PARAMS)
         self.guards = tuple(
-            GuardFunctions(name, k, module.DIRECTIONS[k], module.TERMINAL[k], module.GUARD_FUNCTIONS[k],
-                           module.GUARD_GRADIENTS[k], module.GUARD_RATE_FUNCTIONS[k], module.ARMED_FUNCTIONS[k],
-                           module.RESET_FUNCTIONS[k], module.RESET_JACOBIANS[k])
-            for k, name in enumerate(module.GUARDS))
+            GuardFunctions(
+                name,
+                k,
+                module.DIRECTIONS[k],
+                module.TERMINAL[k],
+                module.GUARD_FUNCTIONS[k],
+                module.GUARD_GRADIENTS[k],
+                module.GUARD_RATE_FUNCTIONS[k],
+                module.ARMED_FUNCTIONS[k],
+                module.RESET_FUNCTIONS[k],
+                module.RESET_JACOBIANS[k],
+            )
+            for k, name in enumerate(module.GUARDS)
+        )
         self.has_section = module.from_section is not None
         self.ns = len(module.SECTION)
 
@@ -69,7 +79,7 @@ class NumericSystem:
     def potential(self, x, p) -> float:
         """Energy with the speeds set to zero (states are laid out as (q, u), equal halves)."""
         x = np.array(x, dtype=float)
-        x[self.nx // 2:] = 0.0
+        x[self.nx // 2 :] = 0.0
         return float(self.module.energy(x, p))
 
     def kinetic(self, x, p) -> float:

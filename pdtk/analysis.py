@@ -40,8 +40,9 @@ class FixedPointReport:
             out["section"] = {n: float(v) for n, v in zip(system.module.SECTION, self.section)}
             out["state"] = {n: float(v) for n, v in zip(system.module.STATE, self.state)}
             out["period"] = self.period
-            out["multipliers"] = [{"re": float(m.real), "im": float(m.imag), "abs": float(abs(m))}
-                                  for m in fp.multipliers]
+            out["multipliers"] = [
+                {"re": float(m.real), "im": float(m.imag), "abs": float(abs(m))} for m in fp.multipliers
+            ]
             out["spectral_radius"] = fp.spectral_radius
             out["stable"] = self.stable
             out["newton"] = {"iterations": fp.newton.iterations, "residual": fp.newton.residual}
@@ -77,15 +78,17 @@ def refine(system: NumericSystem, p, guess: Guess, **kw) -> FixedPointReport:
 
     res = newton(resid, jac, s0)
     if not res.converged:
-        return FixedPointReport(guess.label, guess.note, False, f"Newton failed: {res.message}",
-                                expected=guess.expected)
+        return FixedPointReport(
+            guess.label, guess.note, False, f"Newton failed: {res.message}", expected=guess.expected
+        )
     s = res.x
     r = _checked_map(system, s, p, **kw)
     jac_s = section_jacobian(system, s, p, method, **kw)
     fp = FixedPoint(s, jac_s, multipliers(jac_s), r.t if guess.has_period else None, res)
     state = system.from_section(s, p)
-    return FixedPointReport(guess.label, guess.note, True, "converged", s, np.asarray(state), fp.period, fp,
-                            guess.expected)
+    return FixedPointReport(
+        guess.label, guess.note, True, "converged", s, np.asarray(state), fp.period, fp, guess.expected
+    )
 
 
 def fixed_points(model: Model, params, system: NumericSystem | None = None, **kw) -> list[FixedPointReport]:

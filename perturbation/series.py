@@ -89,13 +89,17 @@ def expand(expr: sp.Expr, var: sp.Symbol, order, q: int = 1) -> Series:
     order = sp.Rational(order)
     expr = sp.sympify(expr)
     if q == 1:
-        ser = sp.series(expr, var, 0, order)
-        body, big_o = ser.removeO(), ser.getO()
+        n_req = int(sp.ceiling(order))
+        for _ in range(6):  # sympy's n is an integer and, with fractional powers, approximate
+            ser = sp.series(expr, var, 0, n_req)
+            body, big_o = ser.removeO(), ser.getO()
+            got = sp.oo if big_o is None else sp.Rational(big_o.expr.as_coeff_exponent(var)[1])
+            if got >= order:
+                break
+            n_req += 1
+        else:
+            raise ValueError(f"sympy returned the series only to O({var}**{got}) < requested {order}")
         terms = _collect(body, var)
-        if big_o is not None:
-            _, got = big_o.expr.as_coeff_exponent(var)
-            if sp.Rational(got) < order:
-                raise ValueError(f"sympy returned the series only to O({var}**{got}) < requested {order}")
         return Series(var, tuple((e, c) for e, c in terms.items() if e < order), order)
     t = sp.Dummy("t", positive=True)
     inner = expand(expr.subs(var, t**q), t, order * q)
@@ -103,8 +107,9 @@ def expand(expr: sp.Expr, var: sp.Symbol, order, q: int = 1) -> Series:
     return Series(var, terms, order)
 
 
-def expand_integral(integrand: sp.Expr, x: sp.Symbol, a: sp.Expr, b: sp.Expr, var: sp.Symbol, order,
-                    q: int = 1) -> Series:
+def expand_integral(
+    integrand: sp.Expr, x: sp.Symbol, a: sp.Expr, b: sp.Expr, var: sp.Symbol, order, q: int = 1
+) -> Series:
     """Series in ``var`` of ``integral(integrand, (x, a, b))``; the limits may depend on ``var``.
 
     The integral is mapped to ``s`` in [0, 1] (``x = a + (b - a) s``), the integrand expanded in
@@ -151,8 +156,9 @@ def _lcm_den(values: Sequence[sp.Rational]) -> int:
     return q
 
 
-def solve_implicit(F: sp.Expr, x: sp.Symbol, var: sp.Symbol, order, *, branch: int = 0,
-                   exponent=None, degree: int = 6) -> Series:
+def solve_implicit(
+    F: sp.Expr, x: sp.Symbol, var: sp.Symbol, order, *, branch: int = 0, exponent=None, degree: int = 6
+) -> Series:
     """A branch ``x(var)`` of ``F(x, var) = 0`` as a series up to ``O(var**order)``.
 
     The leading exponent is read off the Newton polygon of ``F`` (Taylor in ``x`` to ``degree``,
@@ -217,7 +223,7 @@ def solve_implicit(F: sp.Expr, x: sp.Symbol, var: sp.Symbol, order, *, branch: i
         ck = _collect(known, t).get(sp.Rational(k), sp.S.Zero)
         ak = sp.simplify(-ck / dG0)
         y_sol = y_sol + ak * t**k
-    terms = _collect(sp.expand((x0 + y_sol)), t)
+    terms = _collect(sp.expand(x0 + y_sol), t)
     out = tuple((gamma + sp.Rational(e, q), c) for e, c in terms.items() if gamma + sp.Rational(e, q) < order)
     return Series(var, out, order)
 
@@ -229,4 +235,3 @@ def observed_order(eps_values: Sequence[float], errors: Sequence[float]) -> floa
     n = len(xs)
     mx, my = sum(xs) / n, sum(ys) / n
     return sum((a - mx) * (b - my) for a, b in zip(xs, ys)) / sum((a - mx) ** 2 for a in xs)
-

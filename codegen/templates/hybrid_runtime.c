@@ -91,6 +91,22 @@ static double @PREFIX@_error_norm(const double *y0, const double *y1, const doub
     return sqrt(sum / @NX@);
 }
 
+/* Guards at the start of a segment (initial state, or just after a reset) that are within rounding
+ * of zero count as exactly on the guard: a reset that lands 1e-16 on the far side must not hide the
+ * next crossing of that guard. */
+static void @PREFIX@_segment_guards(const struct @PREFIX@_params *p, const double *y, double *g)
+{
+    double scale = 1.0, tiny;
+    int i, k;
+    for (i = 0; i < @NX@; ++i)
+        if (fabs(y[i]) > scale) scale = fabs(y[i]);
+    tiny = 64.0 * PDTK_EPS * scale;
+    for (k = 0; k < @NG@; ++k) {
+        g[k] = @PREFIX@_guard_impl(p, k, y);
+        if (fabs(g[k]) <= tiny) g[k] = 0.0;
+    }
+}
+
 static int @PREFIX@_all_finite(const double *y)
 {
     int i;
@@ -172,7 +188,7 @@ int @PREFIX@_flow(const struct @PREFIX@_params *p, const struct @PREFIX@_options
     for (i = 0; i < @NX@; ++i) y[i] = x0[i];
     @PREFIX@_rhs_impl(p, y, k1);
     if (!@PREFIX@_all_finite(k1)) return @PREFIXU@_NONFINITE;
-    for (k = 0; k < @NG@; ++k) g0[k] = @PREFIX@_guard_impl(p, k, y);
+    @PREFIX@_segment_guards(p, y, g0);
     h = opt->h_init > 0.0 ? opt->h_init : @PREFIX@_initial_step(p, y, k1, opt->rtol, opt->atol);
     while (1) {
         double e, fac;
@@ -234,7 +250,7 @@ int @PREFIX@_flow(const struct @PREFIX@_params *p, const struct @PREFIX@_options
                 @PREFIX@_reset_impl(p, fired, y_fire, y);
                 if (!@PREFIX@_all_finite(y)) return @PREFIXU@_NONFINITE;
                 @PREFIX@_rhs_impl(p, y, k1);
-                for (k = 0; k < @NG@; ++k) g0[k] = @PREFIX@_guard_impl(p, k, y);
+                @PREFIX@_segment_guards(p, y, g0);
                 rejected = 0;
                 continue;
             }

@@ -43,6 +43,13 @@ def _guards(y, p):
     return numpy.stack([numpy.broadcast_to(g(y, p), y.shape[:-1]) for g in GUARD_FUNCTIONS], axis=-1)
 
 
+def _segment_guards(y, p):
+    """Guards at a segment start; values within rounding of zero count as exactly on the guard."""
+    g = _guards(y, p)
+    tiny = 64.0 * _EPS * numpy.maximum(numpy.max(numpy.abs(y), axis=-1), 1.0)
+    return numpy.where(numpy.abs(g) <= tiny[:, None], 0.0, g)
+
+
 def _initial_step(y0, f0, p, rtol, atol):
     sk = atol + rtol * numpy.abs(y0)
     d0 = numpy.sqrt(numpy.mean((y0 / sk) ** 2, axis=-1))
@@ -127,7 +134,7 @@ def flow(x0, p, rtol=1e-10, atol=1e-12, t_max=1000.0, max_steps=1000000, h_init=
     ya, pa, ta = y[act], p[act], t[act]
     with numpy.errstate(all="ignore"):
         k1 = rhs(ya, pa)
-    g0 = _guards(ya, pa)
+        g0 = _segment_guards(ya, pa)
     steps = numpy.zeros(act.size, dtype=numpy.int64)
     rejected = numpy.zeros(act.size, dtype=bool)
     if h_init > 0:
@@ -212,7 +219,7 @@ def flow(x0, p, rtol=1e-10, atol=1e-12, t_max=1000.0, max_steps=1000000, h_init=
             ta[nt] = ta[nt] + s_fire[nt]
             with numpy.errstate(all="ignore"):
                 k1[nt] = rhs(ya[nt], pa[nt])
-                g0[nt] = _guards(ya[nt], pa[nt])
+                g0[nt] = _segment_guards(ya[nt], pa[nt])
             rejected[nt] = False
         move = numpy.nonzero(accept & ~ev & ~restart)[0]
         ta[move] += h[move]

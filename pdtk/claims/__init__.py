@@ -69,14 +69,28 @@ class ClaimResult:
     def as_dict(self) -> dict:
         c = self.claim
         return {
-            "id": c.id, "model": c.model, "title": c.title, "status": self.status,
-            "seed": None if c.seed is None else {"value": self.extras.get("seed_value", c.seed.value),
-                                                 "place": c.seed.place,
-                                                 **({"formula": c.seed.value} if c.seed_formula else {})},
-            "analytic": self.analytic, "analytic_method": c.analytic_label,
-            "numeric": self.numeric, "numeric_method": c.numeric_label,
-            "error": self.error, "seed_error": self.seed_error, "tolerance": c.tol, "rtol": c.rtol,
-            "seconds": round(self.seconds, 3), "message": self.message, "note": c.note,
+            "id": c.id,
+            "model": c.model,
+            "title": c.title,
+            "status": self.status,
+            "seed": None
+            if c.seed is None
+            else {
+                "value": self.extras.get("seed_value", c.seed.value),
+                "place": c.seed.place,
+                **({"formula": c.seed.value} if c.seed_formula else {}),
+            },
+            "analytic": self.analytic,
+            "analytic_method": c.analytic_label,
+            "numeric": self.numeric,
+            "numeric_method": c.numeric_label,
+            "error": self.error,
+            "seed_error": self.seed_error,
+            "tolerance": c.tol,
+            "rtol": c.rtol,
+            "seconds": round(self.seconds, 3),
+            "message": self.message,
+            "note": c.note,
         }
 
 
@@ -117,8 +131,17 @@ def evaluate(claim: Claim) -> ClaimResult:
         n = _as_value(claim.numeric()) if claim.numeric else None
         seed_value = _as_value(claim.seed_formula()) if claim.seed_formula else None
     except Exception as exc:  # a claim that cannot be computed is a failure, shown with its reason
-        return ClaimResult(claim, ERROR, None, None, None, None, time.perf_counter() - t0,
-                           f"{type(exc).__name__}: {exc}", {"traceback": traceback.format_exc()})
+        return ClaimResult(
+            claim,
+            ERROR,
+            None,
+            None,
+            None,
+            None,
+            time.perf_counter() - t0,
+            f"{type(exc).__name__}: {exc}",
+            {"traceback": traceback.format_exc()},
+        )
     dt = time.perf_counter() - t0
     ok, msgs = True, []
     err = None
@@ -155,8 +178,11 @@ def evaluate(claim: Claim) -> ClaimResult:
                 ok, msgs = False, msgs + [f"cannot read seed value {claim.seed.value!r}"]
             else:
                 seed_err = abs(ref - sv)
-                tol = claim.seed_tol if claim.seed_tol is not None else (
-                    1e-9 * max(1.0, abs(sv)) if claim.seed_formula else printed_tolerance(claim.seed.value))
+                tol = (
+                    claim.seed_tol
+                    if claim.seed_tol is not None
+                    else (1e-9 * max(1.0, abs(sv)) if claim.seed_formula else printed_tolerance(claim.seed.value))
+                )
                 agree = seed_err <= tol
                 if claim.seed_wrong:
                     if agree:

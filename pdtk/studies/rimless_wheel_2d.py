@@ -122,8 +122,11 @@ def collision_energy(prm, z: float) -> tuple[float, float, float]:
     if not fr.success:
         raise FloatingPointError(fr.message)
     x_plus = s.guards[fr.guard].reset(fr.x_minus, p)
-    return (s.kinetic(fr.x_minus, p) - s.kinetic(x_plus, p), s.potential(x0, p) - s.potential(fr.x_minus, p),
-            float(s.to_section(x_plus, p)[0]))
+    return (
+        s.kinetic(fr.x_minus, p) - s.kinetic(x_plus, p),
+        s.potential(x0, p) - s.potential(fr.x_minus, p),
+        float(s.to_section(x_plus, p)[0]),
+    )
 
 
 def energy_loss_per_revolution(prm, z0: float) -> float:
@@ -158,12 +161,15 @@ def limit_cycle_kinematics(prm, z_star: float) -> dict:
     def accel(t, y):
         return s.rhs(y, p)[1]
 
-    sol = solve_ivp(lambda t, y: s.rhs(y, p), (0.0, fr.t), x0, method="DOP853", rtol=1e-13, atol=1e-14,
-                    events=accel)
+    sol = solve_ivp(lambda t, y: s.rhs(y, p), (0.0, fr.t), x0, method="DOP853", rtol=1e-13, atol=1e-14, events=accel)
     rates = [x0[1], *[y[1] for y in sol.y_events[0]], fr.x_minus[1]]
     variation = float(np.sum(np.abs(np.diff(rates))))
-    return {"period": fr.t, "v_avg": 2 * math.pi / prm["n"] / fr.t,
-            "vdot_avg": (fr.x_minus[1] - x0[1]) / fr.t, "mean_abs_accel": variation / fr.t}
+    return {
+        "period": fr.t,
+        "v_avg": 2 * math.pi / prm["n"] / fr.t,
+        "vdot_avg": (fr.x_minus[1] - x0[1]) / fr.t,
+        "mean_abs_accel": variation / fr.t,
+    }
 
 
 def dz_dtau(prm, z: float, frac: float = 0.3) -> tuple[float, float, float]:
@@ -175,7 +181,8 @@ def dz_dtau(prm, z: float, frac: float = 0.3) -> tuple[float, float, float]:
     x0 = s.from_section(np.array([z]), p)
     fr = hybrid.flow_to_event(s, x0, p)
     tm, h = frac * fr.t, 1e-4
-    sol = solve_ivp(lambda t, y: s.rhs(y, p), (0.0, tm + h), x0, method="DOP853", rtol=1e-13, atol=1e-14,
-                    dense_output=True)
+    sol = solve_ivp(
+        lambda t, y: s.rhs(y, p), (0.0, tm + h), x0, method="DOP853", rtol=1e-13, atol=1e-14, dense_output=True
+    )
     xa, xb, xc = sol.sol(tm - h), sol.sol(tm + h), sol.sol(tm)
     return (xb[1] ** 2 - xa[1] ** 2) / (2 * h), float(xc[0]), float(xc[1])

@@ -1,0 +1,5 @@
+import sys
+
+from pdtk.cli import main
+
+sys.exit(main())

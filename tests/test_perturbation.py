@@ -1,0 +1,77 @@
+"""The perturbation layer on problems with known series."""
+
+import math
+
+import mpmath
+import pytest
+import sympy as sp
+
+from pdtk.perturbation import expand, expand_integral, newton_polygon, observed_order, solve_implicit
+
+eps = sp.Symbol("epsilon", positive=True)
+x = sp.Symbol("x")
+
+
+def test_expand_taylor_laurent_puiseux():
+    s = expand(sp.exp(eps) / eps, eps, 3)
+    assert [e for e, _ in s.terms] == [-1, 0, 1, 2]
+    assert s.coefficient(2) == sp.Rational(1, 6)
+    p = expand(sp.sqrt(eps) * (1 + eps) ** sp.Rational(1, 3), eps, sp.Rational(7, 2))
+    assert [e for e, _ in p.terms] == [sp.Rational(1, 2), sp.Rational(3, 2), sp.Rational(5, 2)]
+    assert p.coefficient(sp.Rational(3, 2)) == sp.Rational(1, 3)
+    q = expand(sp.sqrt(1 + sp.sqrt(eps)), eps, 2, q=2)
+    assert q.coefficient(sp.Rational(1, 2)) == sp.Rational(1, 2)
+    assert q.coefficient(1) == -sp.Rational(1, 8)
+
+
+def test_truncation_order_is_enforced():
+    s = expand(sp.sin(eps), eps, 6)
+    assert s.truncate(4).order == 4 and len(s.truncate(4).terms) == 2
+    with pytest.raises(ValueError, match="truncation order"):
+        s.coefficient(7)
+    with pytest.raises(ValueError):
+        s.truncate(9)
+
+
+def test_expand_integral_with_moving_limits():
+    # integral_0^eps cos(t) dt = sin(eps)
+    t = sp.Symbol("t")
+    s = expand_integral(sp.cos(t), t, 0, eps, eps, 8)
+    assert sp.simplify(s.expr() - sp.sin(eps).series(eps, 0, 8).removeO()) == 0
+
+
+def test_newton_polygon_edges():
+    edges = newton_polygon({0: 4, 1: 1, 2: 2})
+    assert [e[0] for e in edges] == [3, -1]
+
+
+def test_implicit_regular_root():
+    # x = eps + x^2: x = eps + eps^2 + 2 eps^3 + 5 eps^4 + 14 eps^5 (Catalan numbers)
+    s = solve_implicit(x - eps - x**2, x, eps, 6)
+    assert [c for _, c in s.terms] == [1, 1, 2, 5, 14]
+
+
+def test_implicit_puiseux_exponents_are_found():
+    # x^3 = eps (1 + x): x = eps^(1/3) + eps^(2/3)/3 + ...
+    s = solve_implicit(x**3 - eps * (1 + x), x, eps, sp.Rational(5, 3))
+    assert s.leading == (sp.Rational(1, 3), 1)
+    assert s.coefficient(sp.Rational(2, 3)) == sp.Rational(1, 3)
+    with mpmath.workdps(30):
+        e0 = mpmath.mpf("1e-6")
+        exact = mpmath.findroot(lambda v: v**3 - e0 * (1 + v), 0.01)
+        assert abs(s.evaluate(e0) - exact) < 1e-9  # next term is O(eps^(5/3)) ~ 1e-10
+
+
+def test_implicit_picks_the_edge():
+    # eps x^2 - x + 1 = 0: small root 1 + eps + 2 eps^2..., large root ~ 1/eps
+    F = eps * x**2 - x + 1
+    small = solve_implicit(F, x, eps, 3)
+    large = solve_implicit(F, x, eps, 1, exponent=-1)
+    assert [c for _, c in small.terms] == [1, 1, 2]
+    assert large.leading == (-1, 1)
+
+
+def test_observed_order():
+    ns = [100, 200, 400]
+    assert observed_order([1 / n for n in ns], [3.0 / n**3 for n in ns]) == pytest.approx(3.0)
+    assert math.isfinite(observed_order([0.1, 0.01], [1e-2, 1e-4]))
