@@ -1,0 +1,26 @@
+"""Benchmarks (``pdtk bench``): pdtk's generated code against its peers, as ratios from one run.
+
+Each benchmark returns a dict with the measured numbers, the target and whether it is met.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+BENCHMARKS = {
+    "c_return_map_vs_scipy": "pdtk.benchmarks.rimless_wheel_2d:c_return_map_vs_scipy",
+    "numpy_batch_vs_python_loop": "pdtk.benchmarks.rimless_wheel_2d:numpy_batch_vs_python_loop",
+    "basin_grid_1e6": "pdtk.benchmarks.rimless_wheel_2d:basin_grid_1e6",
+    "regenerate_time": "pdtk.benchmarks.rimless_wheel_2d:regenerate_time",
+}
+
+
+def run_benchmarks(quick: bool = False, only: str | None = None) -> list[dict]:
+    out = []
+    for name, target in BENCHMARKS.items():
+        if only and only not in name:
+            continue
+        module, func = target.split(":")
+        result = getattr(importlib.import_module(module), func)(quick=quick)
+        out.append({"name": name, **result})
+    return out

@@ -56,7 +56,11 @@ class _Emitter:
             lines.append(f"    {self.p_names[sym]} = p[..., {self.p_index[sym]}]")
         mapping = {s: sp.Symbol(n) for s, n in {**names, **self.p_names}.items()}
         temps, reduced = common_subexpressions([e.xreplace(mapping) for e in exprs])
-        lines.append('    with numpy.errstate(invalid="ignore", divide="ignore"):')
+        # numpy.select evaluates every branch of a Piecewise: silence the discarded branches' warnings
+        guarded = any(e.has(sp.Piecewise) for e in exprs)
+        if guarded:
+            lines.append('    with numpy.errstate(invalid="ignore", divide="ignore"):')
+        indent = "        " if guarded else "    "
         body = [f"{t} = {self.printer.doprint(e)}" for t, e in temps]
         if scalar:
             body.append(
@@ -69,7 +73,7 @@ class _Emitter:
                 idx = numpy_index(flat, shape)
                 body.append(f"out[..., {idx}] = {self.printer.doprint(e)}")
             body.append("return out")
-        lines += [f"        {b}" for b in body]
+        lines += [f"{indent}{b}" for b in body]
         return "\n".join(lines) + "\n"
 
     def render(self) -> str:

@@ -205,3 +205,22 @@ def test_llvm_backend_matches_numpy():
 def test_unknown_backend_lists_valid_ones():
     with pytest.raises(ValueError, match="numpy, c, llvm"):
         compile(rw.MODEL, "fortran")
+
+
+def test_readme_example_program(cc, tmp_path):
+    """docs/examples/rimless_orbit.c, as the README shows it, converges to lc z* = 0.7542 (Fig. 2.24)."""
+    import pathlib
+
+    import pdtk.generated.rimless_wheel_2d as gen_pkg
+
+    here = pathlib.Path(__file__).resolve().parents[1]
+    src = here / "docs" / "examples" / "rimless_orbit.c"
+    gen = pathlib.Path(gen_pkg.__file__).parent
+    exe = tmp_path / "orbit"
+    subprocess.run(
+        [cc, *STRICT_FLAGS, "-O2", "-I", str(gen), str(src), str(gen / "rimless_wheel_2d.c"), "-o", str(exe), "-lm"],
+        check=True,
+    )
+    lines = subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout.splitlines()
+    assert len(lines) == 40
+    assert float(lines[-1].split("z = ")[1].split()[0]) == pytest.approx(0.75424723326565, abs=1e-9)

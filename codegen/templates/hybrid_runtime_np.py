@@ -112,13 +112,14 @@ def _batch(x, p, width):
     return x2, p2, single
 
 
-def flow(x0, p, rtol=1e-10, atol=1e-12, t_max=1000.0, max_steps=1000000, h_init=0.0):
-    """Integrate each state to its first terminal event (no reset).
+def _run(y, p, rtol, atol, t_max, max_steps, h_init, on_terminal=None):
+    """The integration loop shared by ``flow`` and ``orbit``.
 
-    Returns ``(x_event, t, guard, status)``: the state at the event, the event time, the index of
-    the guard that fired (-1 if none) and a status code (see ``STATUS``).
+    Without ``on_terminal`` an element stops at its first terminal event (state before the reset).
+    With it, ``on_terminal(rows, y_event, guards, p_rows)`` returns ``(done, y_next)``: elements
+    not done restart from ``y_next`` at t = 0 with a fresh step budget, so the batch stays full.
+    Returns ``(out, t, guard, status)`` per row.
     """
-    y, p, single = _batch(x0, p, NX)
     nb = y.shape[0]
     t = numpy.zeros(nb)
     guard = numpy.full(nb, -1, dtype=int)
@@ -131,7 +132,8 @@ def flow(x0, p, rtol=1e-10, atol=1e-12, t_max=1000.0, max_steps=1000000, h_init=
     status[bad_params] = ERR_PARAMS
     status[bad_input & ~bad_params] = BAD_INPUT
     act = numpy.nonzero(status < 0)[0]
-    ya, pa, ta = y[act], p[act], t[act]
+    ya, pa = y[act], p[act]
+    ta = numpy.zeros(act.size)
     with numpy.errstate(all="ignore"):
         k1 = rhs(ya, pa)
         g0 = _segment_guards(ya, pa)
@@ -175,7 +177,7 @@ def flow(x0, p, rtol=1e-10, atol=1e-12, t_max=1000.0, max_steps=1000000, h_init=
         g1 = g0.copy()
         fired = numpy.full(act.size, -1, dtype=int)
         s_fire = numpy.zeros(act.size)
-        y_fire = y5.copy()
+        y_fire = None
         restart = numpy.zeros(act.size, dtype=bool)
         acc = numpy.nonzero(accept)[0]
         if acc.size:
@@ -186,6 +188,8 @@ def flow(x0, p, rtol=1e-10, atol=1e-12, t_max=1000.0, max_steps=1000000, h_init=
                 trig = acc[(d * g0[acc, k] <= 0.0) & (d * g1[acc, k] > 0.0)]
                 if not trig.size:
                     continue
+                if y_fire is None:
+                    y_fire = y5.copy()
                 on = d * g0[trig, k] == 0.0
                 s_k = numpy.zeros(trig.size)
                 y_k = ya[trig].copy()
@@ -208,10 +212,10 @@ def flow(x0, p, rtol=1e-10, atol=1e-12, t_max=1000.0, max_steps=1000000, h_init=
                 s_fire[sel] = s_k[better]
                 y_fire[sel] = y_k[better]
         fired[restart] = -1
-        # terminal events finish the element; non-terminal ones reset and continue
         ev = fired >= 0
         te = ev & terminal[numpy.maximum(fired, 0)]
         nt = numpy.nonzero(ev & ~te)[0]
+        # non-terminal events: reset and continue within this flow
         for k in numpy.unique(fired[nt]):
             sel = nt[fired[nt] == k]
             ya[sel] = RESET_FUNCTIONS[k](y_fire[sel], pa[sel])
@@ -227,8 +231,39 @@ def flow(x0, p, rtol=1e-10, atol=1e-12, t_max=1000.0, max_steps=1000000, h_init=
         h[restart] *= 0.25
         upd = ~ev & ~restart
         if te.any():
-            finish(te, OK, y_fire[te], ta[te] + s_fire[te], fired[te])
-            e, accept, upd, hmin = e[~te], accept[~te], upd[~te], hmin[~te]
+            if on_terminal is None:
+                finish(te, OK, y_fire[te], ta[te] + s_fire[te], fired[te])
+                e, accept, upd, hmin = e[~te], accept[~te], upd[~te], hmin[~te]
+            else:
+                rows = numpy.nonzero(te)[0]
+                done, y_next = on_terminal(act[rows], y_fire[rows], fired[rows], pa[rows])
+                bad = ~numpy.all(numpy.isfinite(y_next), axis=-1)
+                guard[act[rows]] = fired[rows]
+                t[act[rows]] = ta[rows] + s_fire[rows]
+                cont = rows[~done & ~bad]
+                ya[cont] = y_next[~done & ~bad]
+                ta[cont] = 0.0
+                steps[cont] = 0
+                rejected[cont] = False
+                with numpy.errstate(all="ignore"):
+                    k1[cont] = rhs(ya[cont], pa[cont])
+                    g0[cont] = _segment_guards(ya[cont], pa[cont])
+                stop_ok = numpy.zeros(act.size, dtype=bool)
+                stop_ok[rows[done & ~bad]] = True
+                stop_bad = numpy.zeros(act.size, dtype=bool)
+                stop_bad[rows[bad]] = True
+                y_out = ya.copy()
+                y_out[rows] = y_next
+                tt = t[act]
+                if stop_bad.any():
+                    finish(stop_bad, NONFINITE, y_out[stop_bad], tt[stop_bad], fired[stop_bad])
+                    keep = ~stop_bad
+                    e, accept, upd, hmin, stop_ok = e[keep], accept[keep], upd[keep], hmin[keep], stop_ok[keep]
+                    y_out, tt, fired = y_out[keep], tt[keep], fired[keep]
+                if stop_ok.any():
+                    finish(stop_ok, OK, y_out[stop_ok], tt[stop_ok], fired[stop_ok])
+                    keep = ~stop_ok
+                    e, accept, upd, hmin = e[keep], accept[keep], upd[keep], hmin[keep]
         if not act.size:
             break
         with numpy.errstate(divide="ignore"):
@@ -240,9 +275,66 @@ def flow(x0, p, rtol=1e-10, atol=1e-12, t_max=1000.0, max_steps=1000000, h_init=
         under = h < hmin
         if under.any():
             finish(under, STEP_UNDERFLOW, ya[under], ta[under], -1)
+    return out, t, guard, status
+
+
+def flow(x0, p, rtol=1e-10, atol=1e-12, t_max=1000.0, max_steps=1000000, h_init=0.0):
+    """Integrate each state to its first terminal event (no reset).
+
+    Returns ``(x_event, t, guard, status)``: the state at the event, the event time, the index of
+    the guard that fired (-1 if none) and a status code (see ``STATUS``).
+    """
+    y, p, single = _batch(x0, p, NX)
+    out, t, guard, status = _run(y, p, rtol, atol, t_max, max_steps, h_init)
     if single:
         return out[0], t[0], int(guard[0]), int(status[0])
     return out, t, guard, status
+
+
+def _apply_resets(x, guards, p):
+    out = x.copy()
+    for k in range(len(RESET_FUNCTIONS)):
+        sel = guards == k
+        if sel.any():
+            out[sel] = RESET_FUNCTIONS[k](x[sel], p[sel])
+    return out
+
+
+def orbit(s0, p, max_maps=100, tol=1e-10, settle=2, rtol=1e-10, atol=1e-12, t_max=1000.0, max_steps=1000000,
+          h_init=0.0):
+    """Iterate the section map from ``s0`` until ``settle`` successive steps each move less than
+    ``tol`` (relative to 1 + |s|), or ``max_maps`` steps are taken. (One small step is not enough:
+    an orbit can pass slowly near a fixed point it does not go to.) Every element integrates on its
+    own schedule, so the batch stays full (no waiting for the slowest element at each iterate).
+
+    Returns ``(s_last, maps, converged, status)``.
+    """
+    if from_section is None:
+        raise ValueError(f"model {MODEL!r} declares no Poincare-section chart")
+    s0 = numpy.asarray(s0, dtype=float)
+    single = s0.ndim == 1
+    s2 = numpy.atleast_2d(s0)
+    x, pb, _ = _batch(from_section(s2, numpy.asarray(p, dtype=float)), p, NX)
+    s_prev = numpy.array(numpy.broadcast_to(s2, (x.shape[0], s2.shape[-1])))
+    maps = numpy.zeros(x.shape[0], dtype=int)
+    quiet = numpy.zeros(x.shape[0], dtype=int)  # consecutive small steps
+    converged = numpy.zeros(x.shape[0], dtype=bool)
+
+    def on_terminal(rows, y_ev, guards, p_rows):
+        x_plus = _apply_resets(y_ev, guards, p_rows)
+        s_new = to_section(x_plus, p_rows)
+        maps[rows] += 1
+        small = numpy.max(numpy.abs(s_new - s_prev[rows]), axis=-1) <= tol * (1.0 + numpy.max(numpy.abs(s_new), axis=-1))
+        quiet[rows] = numpy.where(small, quiet[rows] + 1, 0)
+        conv = quiet[rows] >= settle
+        s_prev[rows] = s_new
+        converged[rows] = conv
+        return conv | (maps[rows] >= max_maps), x_plus
+
+    _, _, _, status = _run(x, pb, rtol, atol, t_max, max_steps, h_init, on_terminal)
+    if single:
+        return s_prev[0], int(maps[0]), bool(converged[0]), int(status[0])
+    return s_prev, maps, converged, status
 
 
 def return_map(x, p, rtol=1e-10, atol=1e-12, t_max=1000.0, max_steps=1000000, h_init=0.0):
@@ -259,11 +351,9 @@ def return_map(x, p, rtol=1e-10, atol=1e-12, t_max=1000.0, max_steps=1000000, h_
         return xe, t, guard, status
     _, pb, _ = _batch(numpy.atleast_2d(x), p, NX)
     pb = numpy.broadcast_to(pb, (xe.shape[0], pb.shape[-1]))
+    ok = status == OK
     xn = xe.copy()
-    for k in range(len(RESET_FUNCTIONS)):
-        sel = (status == OK) & (guard == k)
-        if sel.any():
-            xn[sel] = RESET_FUNCTIONS[k](xe[sel], pb[sel])
+    xn[ok] = _apply_resets(xe[ok], guard[ok], pb[ok])
     status = numpy.where((status == OK) & ~numpy.all(numpy.isfinite(xn), axis=-1), NONFINITE, status)
     return xn, t, guard, status
 

@@ -186,3 +186,51 @@ def dz_dtau(prm, z: float, frac: float = 0.3) -> tuple[float, float, float]:
     )
     xa, xb, xc = sol.sol(tm - h), sol.sol(tm + h), sol.sol(tm)
     return (xb[1] ** 2 - xa[1] ** 2) / (2 * h), float(xc[0]), float(xc[1])
+
+
+# ---- basins of attraction (Fig. 2.17), by iterating the generated numpy map -------------------
+STOP, LIMIT_CYCLE, UNDECIDED = 0, 1, -1
+
+
+def basin_chunk(
+    n: int, inertia: float, alphas, zs, *, tol: float = 1e-5, rtol: float = 1e-6, max_iter: int = 400
+) -> np.ndarray:
+    """Final state of every (alpha, z0) of a grid: iterate the generated numpy section map until
+    successive iterates agree to ``tol``; 0 = stop, 1 = limit cycle, -1 = undecided (map undefined
+    on the way, or no convergence within ``max_iter``). No closed form is used."""
+    from pdtk.generated.rimless_wheel_2d import rimless_wheel_2d_np as gen
+
+    alphas, zs = np.asarray(alphas, dtype=float), np.asarray(zs, dtype=float)
+    aa, zz = np.meshgrid(alphas, zs, indexing="ij")
+    p = gen.params_array(n=float(n), slope=aa.ravel(), inertia=float(inertia))
+    s, _, converged, status = gen.orbit(zz.ravel()[:, None], p, max_maps=max_iter, tol=tol, rtol=rtol, atol=rtol * 1e-3)
+    code = np.where(np.abs(s[:, 0]) <= 10 * tol, STOP, LIMIT_CYCLE).astype(np.int8)
+    code[~converged | (status != 0)] = UNDECIDED
+    return code.reshape(aa.shape)
+
+
+def basin_grid(
+    n: int,
+    inertia: float,
+    alphas,
+    zs,
+    *,
+    chunks: int = 16,
+    workers: int | None = None,
+    store=None,
+    scheduler: str | None = None,
+    progress=None,
+    **kw,
+) -> np.ndarray:
+    """Fig. 2.17 basin codes on the grid alphas x zs, split over the sweep executor by alpha rows."""
+    from pdtk.numerics.executor import run_tasks
+
+    alphas = np.asarray(alphas, dtype=float)
+    pieces = np.array_split(np.arange(alphas.size), min(chunks, alphas.size))
+    tasks = [((n, inertia, int(ix[0]), int(ix[-1]), len(zs)), (n, inertia, alphas[ix], zs)) for ix in pieces if ix.size]
+    results = run_tasks(_basin_task, tasks, store=store, workers=workers, scheduler=scheduler, progress=progress)
+    return np.concatenate([results[key] for key, _ in tasks], axis=0)
+
+
+def _basin_task(n, inertia, alphas, zs):
+    return basin_chunk(n, inertia, alphas, zs)
