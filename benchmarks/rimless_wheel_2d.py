@@ -215,8 +215,13 @@ def regenerate_time(quick: bool = False) -> dict:
         "import time; t = time.perf_counter(); from pdtk.codegen import render_files; "
         "render_files('rimless_wheel_2d'); print(time.perf_counter() - t)"
     )
+    import tempfile
+
     t0 = time.perf_counter()
-    inner = float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout)
+    with tempfile.TemporaryDirectory() as tmp:  # not the checkout: `python -c` puts the cwd on sys.path
+        inner = float(
+            subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=tmp).stdout
+        )
     total = time.perf_counter() - t0
     return {
         "summary": f"derive + render C and numpy: {inner:.2f} s ({total:.2f} s with interpreter start)",

@@ -24,7 +24,7 @@ def test_render_is_deterministic_within_a_process():
     assert render_files(rw.MODEL) == render_files(rw.MODEL)
 
 
-def test_render_is_deterministic_across_hash_seeds():
+def test_render_is_deterministic_across_hash_seeds(tmp_path):
     code = (
         "import hashlib; from pdtk.codegen import render_files; "
         "print(hashlib.sha256(''.join(render_files('rimless_wheel_2d').values()).encode()).hexdigest())"
@@ -48,13 +48,14 @@ def test_committed_generated_files_are_current():
     assert reports[0].changed == []
 
 
-def test_numpy_module_needs_no_sympy():
+def test_numpy_module_needs_no_sympy(tmp_path):
     code = (
         "import sys; sys.modules['sympy'] = None; sys.modules['symengine'] = None\n"
         "from pdtk.generated.rimless_wheel_2d import rimless_wheel_2d_np as m\n"
         "p = m.params_array(); print(m.section_map([0.3], p)[0][0])"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    # cwd outside the checkout: `python -c` puts the working directory first on sys.path
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=tmp_path)
     assert float(out.stdout) == pytest.approx(4 / 9 * (0.3 + 4 * (2 / 3) * math.sin(math.pi / 15) * 0.5), rel=1e-9)
 
 
