@@ -86,11 +86,13 @@ def test_bad_input_is_one_clear_line_with_status_2(capsys, argv, fragment):
     assert fragment in err and "Traceback" not in err
 
 
-def test_console_script_exit_status_and_no_traceback():
+def test_console_script_exit_status_and_no_traceback(tmp_path):
+    # cwd outside the checkout: `python -m` puts the working directory first on sys.path
     proc = subprocess.run(
         [sys.executable, "-m", "pdtk", "limit-cycle", "rimless_wheel_2d", "--param", "n=2.5"],
         capture_output=True,
         text=True,
+        cwd=tmp_path,
     )
     assert proc.returncode == 2
     assert proc.stderr.startswith("pdtk: error: parameter `n`") and "Traceback" not in proc.stderr

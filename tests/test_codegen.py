@@ -37,6 +37,7 @@ def test_render_is_deterministic_across_hash_seeds(tmp_path):
             text=True,
             check=True,
             env={**os.environ, "PYTHONHASHSEED": seed},
+            cwd=tmp_path,
         )
         digests.add(out.stdout.strip())
     here = hashlib.sha256("".join(render_files("rimless_wheel_2d").values()).encode()).hexdigest()
