@@ -28,6 +28,7 @@ zero time and stops dead on two spokes. The reset therefore uses ``max(mu, 0)``.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 
@@ -205,6 +206,25 @@ def _build() -> HybridSystem:
     )
 
 
+@functools.cache
+def linearized() -> HybridSystem:
+    """McGeer's linear analysis (Sec. 2.12): the stance flow to first order in theta
+    (theta'' = lambda^2 theta, eq. 2.68) with the same collisions and section."""
+    from pdtk.perturbation import expand
+
+    system = MODEL.derive()
+    rhs = system.rhs.applyfunc(lambda e: expand(e, theta, 2).expr())
+    energy_lin = expand(system.energy, theta, 3).expr()  # cos(theta) -> 1 - theta^2/2
+    return dataclasses.replace(
+        system,
+        name="rimless_wheel_2d_linear",
+        rhs=rhs,
+        energy=energy_lin,
+        eom=None,
+        notes=(*system.notes, "linearized stance flow (McGeer; Coleman Sec. 2.12)"),
+    )
+
+
 # ---------------------------------------------------------------------------------------------
 # Closed forms
 
@@ -294,10 +314,28 @@ class ClosedForms:
         self.dPE = sp.simplify(sp.expand_trig(self.potential(th0) - self.potential(th1)))
         # Seed (2.59) and corrected asymptotics of xi at large n (Sec. 2.10; docs/seed_errors.md).
         self.xi_star = sp.sin(alpha)  # eq. 2.60
-        # Linear (McGeer) analysis, Sec. 2.12: theta'' = lambda^2 theta.
-        self.linear_map = sp.Lambda(omega, self.mu * sp.sqrt(omega**2 + 4 * self.lambda2 * alpha * sp.pi / n))
-        self.linear_theta_dot_lc = sp.sqrt(4 * alpha * (sp.pi / n) * self.mu**2 * self.lambda2 / (1 - self.mu**2))
-        self.linear_alpha_c = (sp.pi / n) * (1 - self.mu) / (1 + self.mu)  # eq. 2.80
+        # Linear (McGeer) analysis, Sec. 2.12: theta'' = lambda^2 theta, from the linearized energy.
+        e_lin = linearized().energy
+        v2_lin = sp.solve(
+            sp.Eq(e_lin.subs({theta: th0, omega: sp.sqrt(w2)}), e_lin.subs({theta: th1, omega: sp.sqrt(v2)})), v2
+        )[0]
+        w = sp.Symbol("w", positive=True)
+        self.linear_map = sp.Lambda(w, self.mu * sp.sqrt(sp.expand(v2_lin.subs(w2, w**2))))  # eq. 2.75
+        self.linear_z_lc = sp.simplify(sp.solve(sp.Eq(w2, self.mu**2 * v2_lin), w2)[0])  # eq. 2.76 squared
+        self.linear_theta_dot_lc = sp.sqrt(self.linear_z_lc)
+        # Period (eq. 2.72): theta = A e^{lambda tau} + B e^{-lambda tau} from (th0, w); E = e^{lambda dtau}
+        # is the root of A E^2 - th1 E + B = 0 that is > 1 (positive time).
+        lam = sp.sqrt(self.lambda2)
+        big_e = sp.Symbol("E", positive=True)
+        roots = sp.solve(sp.Eq((th0 + w / lam) / 2 * big_e + (th0 - w / lam) / 2 / big_e, th1), big_e)
+        sample = {n: 6, alpha: sp.Rational(1, 5), J2: sp.Rational(1, 2), w: sp.Rational(1, 2)}
+        self.linear_exp_period = sp.Lambda(w, next(r for r in roots if r.subs(sample).evalf() > 1))
+        self.linear_period = sp.Lambda(w, sp.log(self.linear_exp_period(w)) / lam)
+        # Critical slope (eq. 2.80): the cycle just reaches the vertical, w* = lambda (pi/n - alpha);
+        # of the two roots the larger is spurious.
+        crit = sp.solve(sp.Eq(self.linear_z_lc, self.lambda2 * (sp.pi / n - alpha) ** 2), alpha)
+        self.linear_alpha_c = sp.simplify(min(crit, key=lambda r: float(r.subs(sample))))
+        self.linear_alpha_c_seed = (sp.pi / n) * (1 - self.mu) / (1 + self.mu)  # eq. 2.80 as printed
 
     def in_seed_variables(self, expr: sp.Expr) -> sp.Expr:
         """``expr`` written with lambda^2 and mu instead of 2J and cos(2 pi/n) (the seed's notation)."""

@@ -69,6 +69,59 @@ class Series:
     def __str__(self) -> str:
         return f"{sp.sstr(self.expr())} + O({self.var}**{self.order})"
 
+    # -- arithmetic with order tracking: a result is known to the least relative order ---------
+    @property
+    def lowest(self) -> sp.Expr:
+        """Leading exponent (the truncation order for a series with no known term)."""
+        return self.terms[0][0] if self.terms else self.order
+
+    @property
+    def relative_order(self) -> sp.Expr:
+        return self.order - self.lowest
+
+    @classmethod
+    def exact(cls, expr: sp.Expr, var: sp.Symbol) -> Series:
+        """A finite sum of powers of ``var``, known to all orders."""
+        return cls(var, tuple(_collect(expr, var).items()), sp.oo)
+
+    def _q(self, other: Series | None = None) -> int:
+        exps = [e for e, _ in self.terms] + ([e for e, _ in other.terms] if other is not None else [])
+        finite = [o for o in (self.order, other.order if other is not None else sp.oo) if o.is_finite]
+        return _lcm_den([*exps, *finite]) if exps or finite else 1
+
+    def _result(self, expr: sp.Expr, lowest, rel, other: Series | None = None) -> Series:
+        order = lowest + rel
+        if order == sp.oo:
+            return Series.exact(sp.expand(expr), self.var)
+        return expand(expr, self.var, order, q=self._q(other))
+
+    def __add__(self, other: Series) -> Series:
+        order = min(self.order, other.order)
+        terms = _collect(self.expr() + other.expr(), self.var)
+        return Series(self.var, tuple((e, c) for e, c in terms.items() if e < order), order)
+
+    def __neg__(self) -> Series:
+        return Series(self.var, tuple((e, -c) for e, c in self.terms), self.order)
+
+    def __sub__(self, other: Series) -> Series:
+        return self + (-other)
+
+    def __mul__(self, other: Series) -> Series:
+        rel = min(self.relative_order, other.relative_order)
+        return self._result(self.expr() * other.expr(), self.lowest + other.lowest, rel, other)
+
+    def __truediv__(self, other: Series) -> Series:
+        if not other.terms:
+            raise ZeroDivisionError("division by a series with no known term")
+        rel = min(self.relative_order, other.relative_order)
+        return self._result(self.expr() / other.expr(), self.lowest - other.lowest, rel, other)
+
+    def __pow__(self, power) -> Series:
+        power = sp.Rational(power)
+        if not self.terms:
+            raise ValueError("power of a series with no known term")
+        return self._result(self.expr() ** power, self.lowest * power, self.relative_order)
+
 
 def _collect(expr: sp.Expr, var: sp.Symbol) -> dict[sp.Rational, sp.Expr]:
     out: dict[sp.Rational, sp.Expr] = {}

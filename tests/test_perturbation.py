@@ -6,7 +6,7 @@ import mpmath
 import pytest
 import sympy as sp
 
-from pdtk.perturbation import expand, expand_integral, newton_polygon, observed_order, solve_implicit
+from pdtk.perturbation import Series, expand, expand_integral, newton_polygon, observed_order, solve_implicit
 
 eps = sp.Symbol("epsilon", positive=True)
 x = sp.Symbol("x")
@@ -75,3 +75,17 @@ def test_observed_order():
     ns = [100, 200, 400]
     assert observed_order([1 / n for n in ns], [3.0 / n**3 for n in ns]) == pytest.approx(3.0)
     assert math.isfinite(observed_order([0.1, 0.01], [1e-2, 1e-4]))
+
+
+def test_series_arithmetic_tracks_orders():
+    a = expand(sp.exp(eps), eps, 4)  # known to O(eps^4)
+    b = expand(sp.sqrt(eps) * (1 + eps), eps, sp.Rational(5, 2))  # relative order 2
+    prod = a * b
+    assert prod.order == sp.Rational(5, 2)  # sqrt(eps) leading, relative order min(4, 2)
+    exact = expand(sp.exp(eps) * sp.sqrt(eps) * (1 + eps), eps, sp.Rational(5, 2))
+    assert sp.simplify(prod.expr() - exact.expr()) == 0
+    quot = Series.exact(2 * eps, eps) / b
+    assert quot.lowest == sp.Rational(1, 2) and quot.order == sp.Rational(5, 2)
+    assert sp.simplify(quot.expr() - expand(2 * sp.sqrt(eps) / (1 + eps), eps, sp.Rational(5, 2)).expr()) == 0
+    root = a ** sp.Rational(1, 2)
+    assert root.order == 4 and root.coefficient(1) == sp.Rational(1, 2)

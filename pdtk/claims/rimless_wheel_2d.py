@@ -18,7 +18,7 @@ import sympy as sp
 from pdtk.claims import Claim
 from pdtk.derivations import rimless_wheel_2d as rw
 from pdtk.derivations.params import SeedRef
-from pdtk.perturbation import expand, observed_order, solve_implicit
+from pdtk.perturbation import Series, expand, expand_integral, observed_order, solve_implicit
 from pdtk.studies import rimless_wheel_2d as st
 
 PI = math.pi
@@ -72,7 +72,26 @@ def zeta_series():
     mu = expand(sp.simplify(c.mu.subs(sub)), zeta, 7)
     z_star = expand(sp.simplify(c.z_lc.subs(sub)), zeta, 4)
     a_c = solve_implicit(sp.simplify(c.g_seed.subs(sub)), rw.alpha, zeta, 8)
-    return {"zeta": zeta, "lambda2": lam2, "mu": mu, "z_lc": z_star, "alpha_c": a_c}
+    # period (eq. 2.61) as a Puiseux series: integrand expanded in zeta, integrated term by term
+    th = sp.Symbol("theta_s")
+    integrand = 1 / sp.sqrt(sp.simplify(c.z_lc.subs(sub)) + 2 * lam2 * (sp.cos(rw.alpha - sp.pi * zeta) - sp.cos(th)))
+    period = expand_integral(
+        integrand, th, rw.alpha - sp.pi * zeta, rw.alpha + sp.pi * zeta, zeta, sp.Rational(15, 2), q=2
+    )
+    mu_hi = expand(sp.simplify(c.mu.subs(sub)), zeta, 9)
+    z_hi = expand(sp.simplify(c.z_lc.subs(sub)), zeta, 6)
+    v_avg = Series.exact(2 * sp.pi * zeta, zeta) / period  # eq. 2.63
+    vdot = (Series.exact(sp.Integer(1), zeta) - mu_hi) / mu_hi * z_hi ** sp.Rational(1, 2) / period  # eq. 2.64
+    return {
+        "zeta": zeta,
+        "lambda2": lam2,
+        "mu": mu,
+        "z_lc": z_star,
+        "alpha_c": a_c,
+        "period": period,
+        "v_avg": v_avg,
+        "vdot_avg": vdot,
+    }
 
 
 def claims() -> list[Claim]:
@@ -814,7 +833,256 @@ def claims() -> list[Claim]:
             slow=False,
         )
     )
+    out += _cycle_linear_and_series_claims()
     return out
+
+
+def _cycle_linear_and_series_claims() -> list[Claim]:
+    """The limit-cycle table (guide §3, NL and LIN columns), eqs 2.51-2.52, and the zeta series of
+    the period, v_avg and vdot_avg."""
+    c = cf()
+    out: list[Claim] = []
+    add = out.append
+    cases = (
+        (6, PI / 15, "6_pi15"),
+        (6, PI / 4, "6_pi4"),
+        (10, PI / 15, "10_pi15"),
+        (16, 2 / 16, "16_2over16"),
+        (200, PI / 15, "200_pi15"),
+    )
+    for nv, a, label in cases:
+        add(
+            Claim(
+                f"lc_z_{label}",
+                f"limit cycle lc z*, n = {nv}, alpha = {a:.4f} (eq. 2.26)",
+                analytic=lambda nv=nv, a=a: z_lc(P(nv, a)),
+                numeric=lambda nv=nv, a=a: float(lc_numeric(nv, a).section[0]),
+                numeric_label=SCIPY,
+                rtol=1e-10,
+            )
+        )
+        add(
+            Claim(
+                f"lc_theta_dot_{label}",
+                f"limit cycle lc theta* = sqrt(lc z*), n = {nv}, alpha = {a:.4f}",
+                analytic=lambda nv=nv, a=a: lc_closed(nv, a)["theta_dot"],
+                numeric=lambda nv=nv, a=a: float(lc_numeric(nv, a).state[1]),
+                numeric_label=SCIPY,
+            )
+        )
+        add(
+            Claim(
+                f"vdot_avg_{label}",
+                f"average acceleration (eq. 2.64), n = {nv}, alpha = {a:.4f}",
+                analytic=lambda nv=nv, a=a: lc_closed(nv, a)["vdot_avg"],
+                numeric=lambda nv=nv, a=a: lc_kin(nv, a)["vdot_avg"],
+                numeric_label=SCIPY,
+                rtol=1e-9,
+            )
+        )
+    for nv, a, label in cases[:2] + cases[3:4]:
+        add(
+            Claim(
+                f"linear_z_{label}",
+                f"linear analysis: lc theta*^2 (eq. 2.76), n = {nv}, alpha = {a:.4f}",
+                analytic=lambda nv=nv, a=a: ev(c.linear_z_lc, P(nv, a)),
+                numeric=lambda nv=nv, a=a: float(
+                    st.LINEAR.fixed_point(P(nv, a), ev(c.linear_z_lc, P(nv, a)) * 1.2).section[0]
+                ),
+                numeric_label="Newton on the simulated linearized map (theta'' = lambda^2 theta)",
+            )
+        )
+        add(
+            Claim(
+                f"linear_period_{label}",
+                f"linear analysis: time between collisions (eq. 2.72), n = {nv}, alpha = {a:.4f}",
+                analytic=lambda nv=nv, a=a: ev(c.linear_period(c.linear_theta_dot_lc), P(nv, a)),
+                numeric=lambda nv=nv, a=a: st.LINEAR.period(P(nv, a), ev(c.linear_z_lc, P(nv, a))),
+                numeric_label="simulated linearized flight",
+            )
+        )
+        add(
+            Claim(
+                f"linear_v_avg_{label}",
+                f"linear analysis: average speed (eq. 2.78), n = {nv}, alpha = {a:.4f}",
+                analytic=lambda nv=nv, a=a: 2 * PI / nv / ev(c.linear_period(c.linear_theta_dot_lc), P(nv, a)),
+                numeric=lambda nv=nv, a=a: 2 * PI / nv / st.LINEAR.period(P(nv, a), ev(c.linear_z_lc, P(nv, a))),
+                numeric_label="simulated linearized flight",
+            )
+        )
+    add(
+        Claim(
+            "linear_alpha_c_n6",
+            "linear analysis: critical slope at n = 6 (eq. 2.80)",
+            analytic=lambda: ev(c.linear_alpha_c, P(6, 0.1)),
+            numeric=lambda: st.LINEAR.alpha_c(6, 0.5),
+            seed=SeedRef("(pi/n) (1 - mu)^2/(1 - mu^2)", "eq. 2.80"),
+            seed_formula=lambda: _eq_2_80(6),
+            numeric_label="simulated linearized P(dn z+) = dn z",
+            tol=2e-9,
+        )
+    )
+    add(
+        Claim(
+            "linear_alpha_c_matches_2_80",
+            "derived linear critical slope equals eq. 2.80 (sympy difference)",
+            analytic=lambda: float(sp.simplify(c.linear_alpha_c - c.linear_alpha_c_seed) != 0),
+            numeric=lambda: 0.0,
+            tol=0.0,
+            analytic_label="1 if the expressions differ",
+        )
+    )
+    add(
+        Claim(
+            "energy_balance_z",
+            "fixed point from the energy balance dKE = dPE (eqs 2.51-2.52) at alpha = pi/15",
+            analytic=lambda: _energy_balance_z(P(6, PI / 15)),
+            numeric=lambda: float(lc_numeric(6, PI / 15).section[0]),
+            seed=SeedRef("0.222", "Fig. 2.26 caption: (16/15) sin(pi/15)"),
+            numeric_label=SCIPY,
+        )
+    )
+    add(
+        Claim(
+            "behavior_6_orbit",
+            "Fig. 2.23 orbit from z0 = -0.9, alpha = pi/15: third iterate (up, rock, down)",
+            analytic=lambda: _closed_orbit(P(6, PI / 15), -0.9, 3),
+            numeric=lambda: _sim_orbit(P(6, PI / 15), -0.9, 3),
+            numeric_label="generated simulator",
+            tol=1e-9,
+        )
+    )
+    add(
+        Claim(
+            "alpha_c_n1000",
+            "alpha_c(n = 1000, 2J = 0.5): closed form vs simulation",
+            analytic=lambda: alpha_c_closed(1000, 0.5),
+            numeric=lambda: st.alpha_c(1000, 0.5),
+            seed=SeedRef("pi^3 lambda^2/n^3", "eq. 4.29"),
+            seed_formula=lambda: PI**3 * (2 / 3) / 1000**3,
+            seed_tol=1e-13,
+            tol=1e-15,
+            rtol=1e-7,
+            numeric_label="simulated P(dn z+) = dn z",
+        )
+    )
+    # zeta series of the cycle: leading terms against the seed's asymptotics, and error orders
+    zs = zeta_series
+    add(
+        Claim(
+            "period_series_leading",
+            "tau* ~ 2 (pi/n)^(3/2)/sqrt(sin alpha): leading exponent of the period series",
+            analytic=lambda: float(zs()["period"].leading[0]),
+            numeric=lambda: _period_slope(),
+            seed=SeedRef("3/2", "eq. 2.65 and eq. 4.29"),
+            tol=2e-3,
+            numeric_label="slope of log tau* vs log(1/n), n = 1e3..8e3 (quadrature)",
+        )
+    )
+    add(
+        Claim(
+            "period_series_order",
+            "period series to O(zeta^(11/2)): error shrinks as zeta^(11/2)",
+            analytic=lambda: _next_exponent("period", sp.Rational(11, 2)),
+            numeric=lambda: _cycle_order("period", sp.Rational(11, 2), LARGE_N),
+            tol=0.05,
+        )
+    )
+    add(
+        Claim(
+            "v_avg_series_order",
+            "v_avg series to O(zeta^(7/2)): error shrinks as zeta^(7/2)",
+            analytic=lambda: _next_exponent("v_avg", sp.Rational(7, 2)),
+            numeric=lambda: _cycle_order("v_avg", sp.Rational(7, 2), LARGE_N),
+            tol=0.05,
+        )
+    )
+    add(
+        Claim(
+            "vdot_avg_series_limit",
+            "vdot_avg series: leading term lambda^2 sin(alpha) at alpha = pi/7 (Sec. 2.11)",
+            analytic=lambda: float(
+                zs()["vdot_avg"].coefficient(0).subs({zs()["lambda2"]: sp.Rational(2, 3), rw.alpha: sp.pi / 7})
+            ),
+            numeric=lambda: _vdot_extrapolated(),
+            seed=SeedRef("0.2893", "Fig. 2.31 caption"),
+            tol=1e-6,
+            numeric_label="simulated cycles at n = 400, 800, Richardson in 1/n^2",
+        )
+    )
+    add(
+        Claim(
+            "vdot_avg_series_order",
+            "vdot_avg series to O(zeta^3): error shrinks as zeta^3 (cos alpha term)",
+            analytic=lambda: _next_exponent("vdot_avg", 3),
+            numeric=lambda: _cycle_order("vdot_avg", 3),
+            tol=0.05,
+        )
+    )
+    return out
+
+
+# The term after the truncation has a coefficient up to ~75 times the truncated one's (cos(alpha)
+# terms), so at n = 1000 it shifts a fitted slope by ~0.04: fit from n = 1000 on, tolerance 0.05.
+LARGE_N = (1000, 2000, 4000, 8000)
+
+
+def _eq_2_80(nv: int) -> float:
+    mu = ev(cf().mu, P(nv, 0.1))
+    return PI / nv * (1 - mu) ** 2 / (1 - mu**2)
+
+
+def _energy_balance_z(prm) -> float:
+    """Solve (1 - mu^2)/(2 lambda^2 mu^2) z = 2 sin(alpha) sin(pi/n) for z (eq. 2.52)."""
+    c = cf()
+    zz = sp.Symbol("zz", positive=True)
+    sol = sp.solve(sp.Eq(c.dKE.subs(rw.z, zz), c.dPE), zz)[0]
+    return ev(sol, prm)
+
+
+def _closed_orbit(prm, z0: float, m: int) -> float:
+    z = z0
+    for _ in range(m):
+        z = ev(cf().return_map, prm, z=z)
+    return z
+
+
+def _sim_orbit(prm, z0: float, m: int) -> float:
+    z = z0
+    for _ in range(m):
+        z = st.step(prm, z)
+    return z
+
+
+def _next_exponent(name: str, order) -> float:
+    """Exponent of the first term the series has at or beyond ``order`` (what a truncation at
+    ``order`` leaves out)."""
+    ser = zeta_series()[name]
+    return float(min(e for e, _ in ser.terms if e >= sp.Rational(order)))
+
+
+def _cycle_exact(name: str, nv: int):
+    with mpmath.workdps(40):
+        lc = cf().limit_cycle(P(nv, PI / 15), 35)
+        return {"period": lc["period"], "v_avg": lc["v_avg"], "vdot_avg": lc["vdot_avg"]}[name]
+
+
+def _cycle_order(name: str, order, ns=(100, 200, 400, 800)) -> float:
+    zs = zeta_series()
+    ser = zs[name].truncate(order)
+    errs = []
+    with mpmath.workdps(40):
+        for nv in ns:
+            approx = ser.evaluate(
+                mpmath.mpf(1) / nv, {zs["lambda2"]: sp.Rational(2, 3), rw.alpha: sp.Float(PI / 15, 40)}, digits=35
+            )
+            errs.append(_cycle_exact(name, nv) - approx)
+    return observed_order([1 / nv for nv in ns], errs)
+
+
+def _period_slope() -> float:
+    ns = (1000, 2000, 4000, 8000)
+    return observed_order([1 / nv for nv in ns], [float(_cycle_exact("period", nv)) for nv in ns])
 
 
 # ---- numeric helpers (each integrates or solves independently of the closed forms) -------------

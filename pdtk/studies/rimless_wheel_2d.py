@@ -29,53 +29,104 @@ def params(n: int = 6, slope: float = math.pi / 15, inertia: float = 0.5):
     return rw.PARAMS.resolve({"n": n, "slope": slope, "inertia": inertia})
 
 
-@functools.cache
+class Wheel:
+    """Numeric experiments on one hybrid system (the wheel, or its linearization), by simulation.
+
+    ``scipy`` integrates with scipy (fixed points, Jacobians, energies); ``fast`` is the generated
+    simulator (C if a compiler is available, else numpy) for bisections and long orbits.
+    """
+
+    def __init__(self, build):
+        self._build = build
+
+    @functools.cached_property
+    def system(self):
+        return self._build()
+
+    @functools.cached_property
+    def scipy(self) -> NumericSystem:
+        from pdtk.codegen import compile as compile_model
+
+        return NumericSystem(compile_model(self.system, "numpy"))
+
+    @functools.cached_property
+    def fast(self):
+        from pdtk.codegen import fastest
+
+        return fastest(self.system)
+
+    def step(self, prm, z: float) -> float:
+        """One collision of the generated simulator in the section chart z; raises if undefined."""
+        out, _, _, status = self.fast.section_map(np.array([z]), _vec(prm), rtol=1e-12, atol=1e-14)
+        if status != 0:
+            raise FloatingPointError(f"section map undefined at z = {z} (status {status})")
+        return float(np.asarray(out).ravel()[0])
+
+    def first_guard(self, prm, z: float) -> int:
+        """Which guard ends the flight from the section point z: 0 downhill (passes), 1 uphill;
+        -1 if none within the time budget (the wheel came to the vertical)."""
+        x = self.scipy.from_section(np.array([z]), _vec(prm))
+        _, _, guard, status = self.fast.flow(x, _vec(prm), rtol=1e-12, atol=1e-14)
+        return int(guard) if status == 0 else -1
+
+    def separatrix_speed(self, prm, downhill: bool = True) -> float:
+        """Post-collision speed that just reaches the vertical (bisection on the outcome), signed."""
+        if downhill:
+            return bisect_boundary(lambda w: self.first_guard(prm, w * w) == DOWNHILL, 0.0, 10.0, tol=1e-15)
+        # z = -0.0 would be charted at the downhill end, so the bracket starts just below zero
+        return -bisect_boundary(lambda w: self.first_guard(prm, -w * w) == UPHILL, 1e-12, 10.0, tol=1e-15)
+
+    def fixed_point(self, prm, z0: float, label: str = "limit_cycle", jacobian: str = "variational"):
+        """Newton on the scipy section map from z0; returns the FixedPointReport."""
+        return refine(self.scipy, _vec(prm), Guess(label, (z0,), jacobian=jacobian))
+
+    def alpha_c(self, n: int, inertia: float) -> float:
+        """Critical slope from simulation: where a start just above the downhill separatrix stops
+        gaining speed, P(dn z+) = dn z (the limit-cycle fixed point meets dn z)."""
+
+        def gain(a: float) -> float:
+            prm = params(n, a, inertia)
+            zs = self.separatrix_speed(prm) ** 2 * (1 + 1e-9) + 1e-300
+            return self.step(prm, zs) - zs
+
+        # Near pi/n the separatrix energy is below what the integration resolves; stay 1e-3 away.
+        hi = math.pi / n * (1 - 1e-3)
+        lo = hi * 1e-6
+        if gain(hi) <= 0:
+            raise FloatingPointError(f"alpha_c is within 1e-3 of pi/n (n = {n}, 2J = {inertia}); not resolved")
+        return brentq(gain, lo, hi, xtol=1e-15, rtol=4e-15, maxiter=200)
+
+    def period(self, prm, z: float) -> float:
+        """Time of flight from the section point z (scipy)."""
+        r = hybrid.section_map(self.scipy, [z], _vec(prm))
+        if not r.success:
+            raise FloatingPointError(r.message)
+        return float(r.t)
+
+
+WHEEL = Wheel(rw.MODEL.derive)
+LINEAR = Wheel(rw.linearized)
+
+
 def scipy_system() -> NumericSystem:
-    return NumericSystem.of(rw.MODEL)
+    return WHEEL.scipy
 
 
-@functools.cache
 def fast():
-    """Generated simulator (C if a compiler is available, else numpy) for bulk map evaluations."""
-    from pdtk.codegen import fastest
-
-    return fastest(rw.MODEL)
+    return WHEEL.fast
 
 
 def _vec(prm) -> np.ndarray:
     return np.asarray(prm.vector, dtype=float)
 
 
-def step(prm, z: float) -> float:
-    """One collision of the generated simulator in the section chart z; raises if undefined."""
-    out, _, _, status = fast().section_map(np.array([z]), _vec(prm), rtol=1e-12, atol=1e-14)
-    if status != 0:
-        raise FloatingPointError(f"section map undefined at z = {z} (status {status})")
-    return float(np.asarray(out).ravel()[0])
-
-
-def first_guard(prm, theta0: float, rate0: float) -> int:
-    """Which guard ends the flight from (theta0, rate0): 0 downhill (passes), 1 uphill."""
-    _, _, guard, status = fast().flow(np.array([theta0, rate0]), _vec(prm), rtol=1e-12, atol=1e-14)
-    if status != 0:
-        return -1  # no collision: the wheel came to the vertical (within t_max)
-    return int(guard)
-
-
-def separatrix_speed(prm, downhill: bool = True) -> float:
-    """Post-collision speed that just reaches the vertical (bisection on the outcome), signed."""
-    a, nv = prm["slope"], prm["n"]
-    if downhill:
-        th0 = a - math.pi / nv
-        return bisect_boundary(lambda w: first_guard(prm, th0, w) == DOWNHILL, 0.0, 10.0, tol=1e-15)
-    th1 = a + math.pi / nv
-    return -bisect_boundary(lambda w: first_guard(prm, th1, -w) == UPHILL, 0.0, 10.0, tol=1e-15)
-
-
-def fixed_point(prm, z0: float, label: str = "limit_cycle", jacobian: str = "variational"):
-    """Newton on the scipy section map from z0; returns the FixedPointReport."""
-    sysn = scipy_system()
-    return refine(sysn, _vec(prm), Guess(label, (z0,), jacobian=jacobian))
+step, first_guard, separatrix_speed, fixed_point, alpha_c = (
+    WHEEL.step,
+    WHEEL.first_guard,
+    WHEEL.separatrix_speed,
+    WHEEL.fixed_point,
+    WHEEL.alpha_c,
+)
 
 
 def classify(prm, z0: float, max_iter: int = 200_000) -> tuple[str, float]:
@@ -84,23 +135,6 @@ def classify(prm, z0: float, max_iter: int = 200_000) -> tuple[str, float]:
     if not orbit.converged:
         return "undecided", orbit.last
     return ("stop" if abs(orbit.limit) < 1e-9 else "limit_cycle"), orbit.limit
-
-
-def alpha_c(n: int, inertia: float) -> float:
-    """Critical slope from simulation: the slope where a start just above the downhill separatrix
-    stops gaining speed, i.e. where P(dn z+) = dn z (the limit-cycle fixed point meets dn z)."""
-
-    def gain(a: float) -> float:
-        prm = params(n, a, inertia)
-        zs = separatrix_speed(prm) ** 2 * (1 + 1e-9) + 1e-300
-        return step(prm, zs) - zs
-
-    # Near pi/n the separatrix energy is below what the integration resolves; stay 1e-3 away.
-    hi = math.pi / n * (1 - 1e-3)
-    lo = hi * 1e-6
-    if gain(hi) <= 0:
-        raise FloatingPointError(f"alpha_c is within 1e-3 of pi/n (n = {n}, 2J = {inertia}); not resolved")
-    return brentq(gain, lo, hi, xtol=1e-15, rtol=4e-15, maxiter=200)
 
 
 def preimage(prm, target: float, m: int, guess: float) -> float:
