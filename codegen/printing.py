@@ -95,6 +95,45 @@ def common_subexpressions(exprs: Sequence[sp.Expr]) -> tuple[list[tuple[sp.Symbo
     return temps, reduced
 
 
+def header_lines(system, state_slot, param_slot, section_label: str) -> list[str]:
+    """What a generated file says about its model: state slots, parameters, guards, section, notes.
+
+    ``state_slot(i)`` and ``param_slot(j, param)`` spell a slot in the target language.
+    """
+    lines = ["State:"]
+    for i, sym in enumerate(system.state):
+        doc = system.state_doc[i] if i < len(system.state_doc) else str(sym)
+        lines.append(f"  {state_slot(i)} = {doc}")
+    lines.append("Parameters (-> symbol of the derivation, and the seed's notation):")
+    for j, prm in enumerate(system.params):
+        lines.append(
+            f"  {param_slot(j, prm)} -> {prm.symbol} ({prm.seed_notation or prm.symbol}): {prm.meaning}; "
+            f"{prm.domain.describe()}; default {prm.default!r}"
+        )
+    lines.append("Guards (event when direction*g goes from <= 0 to > 0; then the reset applies):")
+    for k, g in enumerate(system.guards):
+        lines.append(f"  {k} {g.name} (direction {g.direction:+d}{', terminal' if g.terminal else ''}): {g.doc}")
+    if system.section is not None:
+        lines.append(f"{section_label}: {system.section.doc}")
+    lines += list(system.notes)
+    return lines
+
+
+def domain_checks(params, slot, printer, isfinite: str, conjunction: str) -> list[str]:
+    """One check per parameter (finite and in its domain) and per constraint, printed for a target."""
+    mapping = {prm.symbol: sp.Symbol(slot(j, prm)) for j, prm in enumerate(params)}
+    checks = []
+    for j, prm in enumerate(params):
+        cond = prm.domain.condition(sp.Symbol(slot(j, prm)))
+        text = f"{isfinite}({slot(j, prm)})"
+        if cond != sp.true:
+            text += f" {conjunction} ({printer.doprint(cond)})"
+        checks.append(text)
+    for c in params.constraints:
+        checks.append(f"({printer.doprint(c.condition.xreplace(mapping))})")
+    return checks
+
+
 def check_free_symbols(exprs: Sequence[sp.Expr], allowed: set[sp.Symbol], where: str) -> None:
     """Refuse to emit an expression whose symbols are not all arguments of the function."""
     missing = set()

@@ -53,16 +53,20 @@ class Domain:
             return False
         return True
 
-    def c_condition(self, name: str) -> str:
-        """A C99 expression that is true when ``name`` lies in the domain (used by generated code)."""
-        parts = [f"isfinite({name})"]
+    def condition(self, x: sp.Expr) -> sp.Boolean:
+        """The domain as a sympy condition on ``x`` (finiteness excluded), for the code emitters."""
+        parts = []
+
+        def exact(v: float) -> sp.Expr:  # 17 digits: the printed bound is the same double
+            return sp.Integer(int(v)) if float(v).is_integer() else sp.Float(repr(float(v)), 17)
+
         if self.integer:
-            parts.append(f"{name} == floor({name})")
+            parts.append(sp.Eq(x, sp.floor(x)))
         if self.low is not None:
-            parts.append(f"{name} {'>' if self.low_open else '>='} {self.low!r}")
+            parts.append(x > exact(self.low) if self.low_open else x >= exact(self.low))
         if self.high is not None:
-            parts.append(f"{name} {'<' if self.high_open else '<='} {self.high!r}")
-        return " && ".join(parts)
+            parts.append(x < exact(self.high) if self.high_open else x <= exact(self.high))
+        return sp.And(*parts)
 
 
 @dataclass(frozen=True)

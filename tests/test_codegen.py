@@ -226,3 +226,33 @@ def test_readme_example_program(cc, tmp_path):
     lines = subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout.splitlines()
     assert len(lines) == 40
     assert float(lines[-1].split("z = ")[1].split()[0]) == pytest.approx(0.75424723326565, abs=1e-9)
+
+
+@pytest.mark.parametrize(
+    "values",
+    [
+        {"slope": math.pi / 2},
+        {"slope": math.nextafter(math.pi / 2, 0)},
+        {"slope": 0.0},
+        {"slope": -1e-300},
+        {"inertia": 1.0},
+        {"inertia": math.nextafter(1.0, 2)},
+        {"n": 3},
+        {"n": 3.0000000001},
+        {"n": float("nan")},
+    ],
+)
+def test_generated_parameter_checks_match_the_declaration(values, backends):
+    """The emitted domain checks accept and reject exactly what ParamSet.resolve does, at the edges."""
+    from pdtk import ParameterError
+
+    clib, npm, _ = backends
+    p = dict(zip(rw.PARAMS.names, rw.PARAMS.defaults().vector)) | values
+    vec = np.array([p[k] for k in rw.PARAMS.names])
+    try:
+        rw.PARAMS.resolve(p)
+        valid = True
+    except ParameterError:
+        valid = False
+    assert bool(npm.params_valid(vec)) is valid
+    assert (clib.check_params(vec) == 0) is valid
