@@ -46,7 +46,8 @@ from pdtk.derivations.mechanics import (
     impact_map,
     planar_rotation,
 )
-from pdtk.derivations.params import Domain, Param, ParamSet, SeedRef
+from pdtk.derivations.params import Domain, Param, Params, ParamSet, SeedRef
+from pdtk.errors import UndefinedError
 
 # ---------------------------------------------------------------------------------------------
 # Parameters (nondimensional) and the dimensional symbols of the derivation
@@ -373,6 +374,9 @@ class ClosedForms:
     # -- numeric evaluation -----------------------------------------------------------------
     @staticmethod
     def subs(params) -> dict:
+        """Symbol -> value for validated parameters (a plain mapping is validated here first)."""
+        if not isinstance(params, Params):
+            params = PARAMS.resolve(params)
         return {
             n: sp.Integer(int(params["n"])),
             alpha: sp.Float(params["slope"], 40),
@@ -389,7 +393,10 @@ class ClosedForms:
         with mpmath.workdps(digits + 10):
             val = sp.N(sp.sympify(expr).subs(values), digits + 5)
             if val.has(sp.nan) or val is sp.nan or not val.is_number:
-                return mpmath.mpf("nan")
+                raise UndefinedError(
+                    f"the expression has no value at {dict(params)} {extra or ''}: a return map "
+                    "is undefined on a separatrix (dn z, up z) or at a grazing start (z = -c)"
+                )
             return mpmath.mpf(str(val)) if val.is_real else mpmath.mpc(str(sp.re(val)), str(sp.im(val)))
 
     def alpha_c(self, params, digits: int = 30) -> mpmath.mpf:

@@ -52,10 +52,29 @@ class FixedPointReport:
 
 
 def section_jacobian(system: NumericSystem, s, p, method: str, **kw) -> np.ndarray:
+    """Jacobian of the section map at ``s``: variational equations, or central differences.
+
+    The differences shrink the step (1e-6, 1e-8, ..., 1e-12 relative) until two successive
+    estimates agree. Below 1e-12 a double-precision state no longer resolves the motion, so a fixed
+    point whose smooth neighbourhood is smaller than that (a wheel at rest within ~1e-8 of
+    alpha = pi/n, where the rocking branch is |z| < dn z ~ 1e-17) is reported as unresolved.
+    """
     if method == "variational":
         return hybrid.section_jacobian_variational(system, s, p, **kw)[0]
-    step = 1e-6 * max(1.0, float(np.max(np.abs(s)))) if np.any(s) else 1e-7
-    return hybrid.jacobian_fd(lambda v: _checked_map(system, v, p, **kw).x, s, step=step)
+    scale = max(1.0, float(np.max(np.abs(s))))
+    previous = None
+    for k in range(4):
+        step = 1e-6 * 1e-2**k * scale
+        # the differences need map errors far below the step: tighten the absolute tolerance with it
+        opts = {**kw, "atol": min(kw.get("atol", hybrid.DEFAULT_ATOL), 1e-8 * step)}
+        jac = hybrid.jacobian_fd(lambda v, opts=opts: _checked_map(system, v, p, **opts).x, s, step=step)
+        if previous is not None and np.allclose(jac, previous, rtol=1e-5, atol=1e-9):
+            return jac
+        previous = jac
+    raise FloatingPointError(
+        f"the section map is not smooth on any resolvable neighbourhood of s = {s} "
+        "(finite differences do not settle down to steps of 1e-12)"
+    )
 
 
 def _checked_map(system, s, p, **kw):
@@ -83,7 +102,12 @@ def refine(system: NumericSystem, p, guess: Guess, **kw) -> FixedPointReport:
         )
     s = res.x
     r = _checked_map(system, s, p, **kw)
-    jac_s = section_jacobian(system, s, p, method, **kw)
+    try:
+        jac_s = section_jacobian(system, s, p, method, **kw)
+    except FloatingPointError as exc:
+        return FixedPointReport(
+            guess.label, guess.note, False, f"multipliers not resolved: {exc}", expected=guess.expected
+        )
     fp = FixedPoint(s, jac_s, multipliers(jac_s), r.t if guess.has_period else None, res)
     state = system.from_section(s, p)
     return FixedPointReport(

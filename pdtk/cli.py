@@ -224,7 +224,7 @@ def cmd_limit_cycle(args) -> int:
     for r in reports:
         d = r.as_dict(system)
         if not r.found:
-            print(f"  {r.label}: not found ({r.message})")
+            print(f"  {r.label}: {r.message}")
             continue
         state = ", ".join(f"{k}={v:.12g}" for k, v in d["state"].items())
         sec = ", ".join(f"{k}={v:.12g}" for k, v in d["section"].items())

@@ -16,3 +16,7 @@ class ParameterError(PdtkError, ValueError):
 class UnknownModelError(PdtkError, KeyError):
     def __str__(self) -> str:  # KeyError would quote the message
         return str(self.args[0])
+
+
+class UndefinedError(PdtkError, ValueError):
+    """A closed form has no value at the requested point (e.g. a return map at a separatrix)."""
