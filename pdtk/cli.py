@@ -50,11 +50,11 @@ def _table(rows: list[list[str]], header: list[str]) -> str:
     return "\n".join(out)
 
 
-def _fmt(v) -> str:
+def _fmt(v, width: int = 20) -> str:
     if v is None:
         return "-"
     if isinstance(v, str):
-        return v
+        return v if len(v) <= width else v[: width - 3] + "..."
     if v == 0:
         return "0"
     return f"{v:.10g}" if 1e-4 <= abs(v) < 1e6 else f"{v:.6e}"
