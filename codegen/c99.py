@@ -89,7 +89,8 @@ enum {{
     {P}_NO_EVENT = 2,
     {P}_NONFINITE = 3,
     {P}_STEP_UNDERFLOW = 4,
-    {P}_BAD_INPUT = 5
+    {P}_BAD_INPUT = 5,
+    {P}_NO_RETURN = 6
 }};
 
 struct {pre}_params {{
@@ -150,6 +151,7 @@ int {pre}_return_map(const struct {pre}_params *p, const double *x_in, double *x
         out.append(
             f"static const int {pre}_terminal[{P}_NG] = {{{', '.join(str(int(g.terminal)) for g in s.guards)}}};"
         )
+        out.append(f"static const int {pre}_returns[{P}_NG] = {{{', '.join(str(int(g.returns)) for g in s.guards)}}};")
         out.append("")
         out.append(self.sig("void", "rhs_impl", ", const double *x, double *dx", static=True) + "\n{")
         out += self.body(list(s.rhs), [f"dx[{i}]" for i in range(s.nx)])

@@ -102,6 +102,7 @@ class _Emitter:
         parts.append(f"GUARDS = {tuple(g.name for g in s.guards)!r}")
         parts.append(f"DIRECTIONS = {tuple(g.direction for g in s.guards)!r}")
         parts.append(f"TERMINAL = {tuple(g.terminal for g in s.guards)!r}")
+        parts.append(f"RETURNS = {tuple(g.returns for g in s.guards)!r}")
         parts.append(f"SECTION = {tuple(str(c) for c in s.section.coords) if s.section else ()!r}")
         parts.append("\n")
         parts.append(self.params_functions())

@@ -28,7 +28,9 @@ class Guard:
     """An event ``g(x) = 0`` crossed in ``direction``, and the reset ``x+ = reset(x-)`` it triggers.
 
     ``terminal`` guards end one step of the return map (after their reset); non-terminal guards
-    apply their reset and the flow continues.
+    apply their reset and the flow continues. ``returns`` is False for a terminal event that does
+    not lead back to the Poincare section (a walker falling): the section map reports it as a
+    failure instead of a new section point.
     """
 
     name: str
@@ -38,6 +40,7 @@ class Guard:
     doc: str = ""
     armed: sp.Expr | None = None
     terminal: bool = True
+    returns: bool = True
 
     def __post_init__(self):
         if self.direction not in (-1, 1):

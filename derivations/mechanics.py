@@ -91,9 +91,10 @@ class EquationsOfMotion:
     method: str
 
     def accelerations(self) -> sp.Matrix:
-        """``u' = M^{-1} F``, simplified. Fine for the small mass matrices of pdtk's models."""
+        """``u' = M^{-1} F`` by LU solve. Simplified only when small: code generation's common
+        subexpressions handle the rest, and ``simplify`` on a double pendulum takes minutes."""
         sol = self.mass_matrix.LUsolve(self.forcing)
-        return sp.Matrix([sp.simplify(e) for e in sol])
+        return sp.Matrix([light_simplify(e) for e in sol])
 
     def first_order(self) -> sp.Matrix:
         """The right-hand side of ``x' = f(x)`` with ``x = (q, u)``."""
@@ -103,6 +104,14 @@ class EquationsOfMotion:
         return EquationsOfMotion(
             self.q, self.u, self.mass_matrix.subs(mapping), self.forcing.subs(mapping), self.method
         )
+
+
+def light_simplify(expr: sp.Expr, limit: int = 60) -> sp.Expr:
+    """``simplify`` for small expressions, ``cancel`` of the combined fraction otherwise."""
+    expr = sp.sympify(expr)
+    if sp.count_ops(expr) <= limit:
+        return sp.simplify(expr)
+    return sp.together(expr)
 
 
 def _time_symbols(system: MechanicalSystem, suffix: str = ""):
@@ -266,12 +275,12 @@ def impact_map(
     a_mat = a_mat.applyfunc(lambda e: sp.trigsimp(sp.expand_trig(e)))
     b_vec = b_vec.applyfunc(lambda e: sp.trigsimp(sp.expand_trig(e)))
     sol = a_mat.LUsolve(b_vec)
-    sol = sp.Matrix([sp.simplify(e) for e in sol])
-    jac = sol.jacobian(list(u)).applyfunc(sp.simplify)
+    sol = sol.applyfunc(light_simplify)
+    jac = sol.jacobian(list(u)).applyfunc(light_simplify)
     q_plus_m = sp.Matrix(q_plus)
     if not dimensional and system.nondimensional:
-        sol = sol.subs(system.nondimensional).applyfunc(sp.simplify)
-        jac = jac.subs(system.nondimensional).applyfunc(sp.simplify)
+        sol = sol.subs(system.nondimensional).applyfunc(light_simplify)
+        jac = jac.subs(system.nondimensional).applyfunc(light_simplify)
         q_plus_m = q_plus_m.subs(system.nondimensional)
     return ImpactMap(q_plus_m, sol, jac)
 

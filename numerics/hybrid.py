@@ -113,14 +113,15 @@ def flow_to_event(
         ph = y[nx:].reshape(nx, nx)
         return np.concatenate([dx, (system.jacobian(y[:nx], p) @ ph).ravel()])
 
-    skip: set[int] = set()
+    skip: set[int] = set()  # a guard whose root was not armed, disabled for a short segment past it
+    t_end = t_max
     first_step = None
     for _ in range(max_events):
         y0 = x if not variational else np.concatenate([x, phi.ravel()])
         events = _events(system, p, nx, skip, x)
         sol = solve_ivp(
             fun,
-            (t0, t_max),
+            (t0, t_end),
             y0,
             method=method,
             rtol=rtol,
@@ -137,6 +138,12 @@ def flow_to_event(
                 "failed", sol.message, float(sol.t[-1]), -1, sol.y[:nx, -1], None, *_samples(ts, xs, dense), events=log
             )
         fired = [(te[0], ev.guard, ye[0]) for te, ev, ye in zip(sol.t_events, events, sol.y_events) if len(te)]
+        if not fired and t_end < t_max:
+            # past the unarmed root: re-enable every guard and go on
+            x, t0, skip, t_end = sol.y[:nx, -1], float(sol.t[-1]), set(), t_max
+            if variational:
+                phi = sol.y[nx:, -1].reshape(nx, nx)
+            continue
         if not fired:
             return FlowResult(
                 "no_event",
@@ -161,12 +168,14 @@ def flow_to_event(
         first_step = None
         phi_ev = y_ev[nx:].reshape(nx, nx) if variational else None
         if float(g.armed(x_minus, p)) <= 0.0:
-            # not armed here (e.g. scuffing): step past the root with this guard disabled
+            # not armed here (e.g. scuffing, or a walker's guard just after heelstrike): integrate a
+            # short segment with this guard disabled so the same root is not found again
             x, t0, skip = x_minus, t_ev, {k}
+            t_end = min(t_max, t_ev + 1e-9 * max(1.0, abs(t_ev)))
             if variational:
                 phi = phi_ev
             continue
-        skip = set()
+        skip, t_end = set(), t_max
         log.append((t_ev, k, x_minus.copy()))
         if g.terminal:
             return FlowResult("ok", "event", float(t_ev), k, x_minus, phi_ev, *_samples(ts, xs, dense), events=log)
@@ -202,6 +211,9 @@ def return_map(system: NumericSystem, x, p, **kw) -> MapResult:
     fr = flow_to_event(system, x, p, **kw)
     if not fr.success:
         return MapResult(fr.status, fr.message, fr.x_minus, fr.t, fr.guard)
+    if not system.guards[fr.guard].returns:
+        g = system.guards[fr.guard]
+        return MapResult("no_return", f"event `{g.name}` does not return to the section", fr.x_minus, fr.t, fr.guard)
     x_plus = np.asarray(system.guards[fr.guard].reset(fr.x_minus, p), dtype=float)
     return MapResult("ok", "ok", x_plus, fr.t, fr.guard)
 

@@ -20,6 +20,7 @@ class GuardFunctions:
     index: int
     direction: int
     terminal: bool
+    returns: bool
     value: object
     grad: object
     rate: object
@@ -42,6 +43,7 @@ class NumericSystem:
                 k,
                 module.DIRECTIONS[k],
                 module.TERMINAL[k],
+                module.RETURNS[k],
                 module.GUARD_FUNCTIONS[k],
                 module.GUARD_GRADIENTS[k],
                 module.GUARD_RATE_FUNCTIONS[k],

@@ -7,9 +7,12 @@ import importlib
 from pdtk.derivations.hybrid import Model
 from pdtk.errors import UnknownModelError
 
-# name -> module under pdtk.derivations (the name is the module name, per the design)
+# name -> "module" (its MODEL) or "module:ATTRIBUTE" for a named special case defined in its
+# parent's module (the simplest walker is the point-mass limit of walker_2d)
 _MODULES = {
     "rimless_wheel_2d": "pdtk.derivations.rimless_wheel_2d",
+    "walker_2d": "pdtk.derivations.walker_2d",
+    "simplest_walker": "pdtk.derivations.walker_2d:SIMPLEST_WALKER",
 }
 
 
@@ -21,4 +24,5 @@ def get_model(name: str) -> Model:
     """The :class:`~pdtk.derivations.hybrid.Model` registered under ``name``."""
     if name not in _MODULES:
         raise UnknownModelError(f"unknown model `{name}`; known models: {', '.join(_MODULES)}")
-    return importlib.import_module(_MODULES[name]).MODEL
+    module, _, attribute = _MODULES[name].partition(":")
+    return getattr(importlib.import_module(module), attribute or "MODEL")

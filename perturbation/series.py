@@ -20,7 +20,16 @@ from dataclasses import dataclass
 import mpmath
 import sympy as sp
 
-__all__ = ["Series", "expand", "expand_integral", "solve_implicit", "newton_polygon", "observed_order"]
+__all__ = [
+    "Series",
+    "expand",
+    "expand_integral",
+    "solve_implicit",
+    "newton_polygon",
+    "observed_order",
+    "invert",
+    "compose",
+]
 
 
 @dataclass(frozen=True)
@@ -123,6 +132,13 @@ class Series:
         return self._result(self.expr() ** power, self.lowest * power, self.relative_order)
 
 
+def is_zero(c) -> bool:
+    """Exact zero, or a numeric coefficient (a Float) that is zero. (SymPy >= 1.13 makes
+    ``Float(0) == 0`` False, so a plain comparison would keep numeric zeros.)"""
+    c = sp.sympify(c)
+    return c.is_zero is True or (c.is_Number and c == 0.0)
+
+
 def _collect(expr: sp.Expr, var: sp.Symbol) -> dict[sp.Rational, sp.Expr]:
     out: dict[sp.Rational, sp.Expr] = {}
     for term in sp.Add.make_args(sp.expand(expr)):
@@ -131,7 +147,8 @@ def _collect(expr: sp.Expr, var: sp.Symbol) -> dict[sp.Rational, sp.Expr]:
             raise ValueError(f"term {term} is not a power of {var} times a coefficient")
         e = sp.Rational(e)
         out[e] = out.get(e, sp.S.Zero) + c
-    return {e: sp.simplify(c) for e, c in sorted(out.items()) if sp.simplify(c) != 0}
+    simplified = {e: sp.simplify(c) for e, c in sorted(out.items())}
+    return {e: c for e, c in simplified.items() if not is_zero(c)}
 
 
 def expand(expr: sp.Expr, var: sp.Symbol, order, q: int = 1) -> Series:
@@ -174,7 +191,7 @@ def expand_integral(
     terms = []
     for e, c in ser.terms:
         val = sp.simplify(sp.integrate(sp.expand(c), (s, 0, 1)))
-        if val != 0:
+        if not is_zero(val):
             terms.append((e, val))
     return Series(var, tuple(terms), ser.order)
 
@@ -226,12 +243,12 @@ def solve_implicit(
     for i in range(degree + 1):
         ci = sp.diff(F, x, i).subs(x, 0) / sp.factorial(i)
         ci = sp.simplify(ci)
-        if ci == 0:
+        if is_zero(ci):
             continue
         ser = sp.series(ci, var, 0, 1).removeO()
         lead = None
         for k in range(1, 12):
-            if ser != 0:
+            if not is_zero(ser):
                 terms = _collect(ser, var)
                 if terms:
                     e0 = min(terms)
@@ -255,7 +272,12 @@ def solve_implicit(
     X = sp.Symbol("X")
     i0 = min(on_edge)
     char = sp.Add(*[leading[i][1] * X ** (i - i0) for i in on_edge])
-    roots = [r for r in sp.solve(char, X) if r != 0]
+    if char.free_symbols == {X} and char.atoms(sp.Float):
+        # numeric coefficients: roots at the coefficients' own precision (sympy's solve would round to 15 digits)
+        digits = max(15, min(a._prec for a in char.atoms(sp.Float)) * 3 // 10)
+        roots = [r for r in sp.Poly(char, X).nroots(n=digits) if not is_zero(r)]
+    else:
+        roots = [r for r in sp.solve(char, X) if not is_zero(r)]
     if branch >= len(roots):
         raise ValueError(f"edge with exponent {gamma} has {len(roots)} nonzero roots; branch {branch} requested")
     x0 = sp.simplify(roots[branch])
@@ -267,7 +289,7 @@ def solve_implicit(
     G = (F.subs(x, t ** (q * gamma) * (x0 + Y)).subs(var, t**q)) * t ** (-q * v_min)
     dG = sp.diff(G, Y).subs(Y, 0)
     dG0 = sp.simplify(sp.limit(dG, t, 0))
-    if dG0 == 0:
+    if is_zero(dG0):
         raise ValueError("the leading coefficient is a multiple root; regular continuation is not possible")
     n_terms = int((order - gamma) * q)
     y_sol = sp.S.Zero
@@ -279,6 +301,39 @@ def solve_implicit(
     terms = _collect(sp.expand(x0 + y_sol), t)
     out = tuple((gamma + sp.Rational(e, q), c) for e, c in terms.items() if gamma + sp.Rational(e, q) < order)
     return Series(var, out, order)
+
+
+def invert(series: Series, new_var: sp.Symbol) -> Series:
+    """The inverse function of ``y = series(x)`` as a (Puiseux) series in ``y = new_var``.
+
+    With ``y = c x^p (1 + O(x^{N-p}))`` known to ``O(x^N)``, ``x(y)`` is known to
+    ``O(y^{(N - p + 1)/p})``; the exponents come from the Newton polygon.
+    """
+    p = series.lowest
+    if not series.terms or p <= 0:
+        raise ValueError("can only invert a series vanishing at 0 with a known leading term")
+    out_order = (series.order - p + 1) / p
+    return solve_implicit(new_var - series.expr(), series.var, new_var, out_order)
+
+
+def compose(outer: Series, inner: Series) -> Series:
+    """``outer(inner(y))``: ``outer`` a series in x, ``inner`` gives x as a series in y (x -> 0).
+
+    Orders are tracked: the truncation of ``outer`` and the error of ``inner`` both bound the result.
+    """
+    y = inner.var
+    total = Series.exact(sp.S.Zero, y)
+    power = Series.exact(sp.S.One, y)
+    k_done = 0
+    for e, c in outer.terms:
+        if e != int(e) or e < 0:
+            raise ValueError("compose: the outer series must have nonnegative integer exponents")
+        while k_done < int(e):
+            power = power * inner
+            k_done += 1
+        total = total + Series(y, tuple((ee, c * cc) for ee, cc in power.terms), power.order)
+    limit = outer.order * inner.lowest
+    return total.truncate(limit) if total.order > limit else total
 
 
 def observed_order(eps_values: Sequence[float], errors: Sequence[float]) -> float:

@@ -43,6 +43,7 @@ const char *@PREFIX@_status_message(int status)
     case @PREFIXU@_NONFINITE: return "non-finite state";
     case @PREFIXU@_STEP_UNDERFLOW: return "step size underflow";
     case @PREFIXU@_BAD_INPUT: return "invalid initial state or options";
+    case @PREFIXU@_NO_RETURN: return "the flow ended at an event that does not return to the section (e.g. a fall)";
     default: return "unknown status";
     }
 }
@@ -281,6 +282,7 @@ int @PREFIX@_return_map_opt(const struct @PREFIX@_params *p, const struct @PREFI
     int status;
     if (!ev) ev = &local;
     status = @PREFIX@_flow(p, opt, x_in, xm, ev);
+    if (status == @PREFIXU@_OK && !@PREFIX@_returns[ev->guard]) status = @PREFIXU@_NO_RETURN;
     if (status != @PREFIXU@_OK) {
         int i;
         for (i = 0; i < @NX@; ++i) x_out[i] = xm[i];

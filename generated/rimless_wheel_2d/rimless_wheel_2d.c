@@ -34,6 +34,7 @@ int rimless_wheel_2d_check_params(const struct rimless_wheel_2d_params *p)
 
 static const int rimless_wheel_2d_direction[RIMLESS_WHEEL_2D_NG] = {-1, -1};
 static const int rimless_wheel_2d_terminal[RIMLESS_WHEEL_2D_NG] = {1, 1};
+static const int rimless_wheel_2d_returns[RIMLESS_WHEEL_2D_NG] = {1, 1};
 
 static void rimless_wheel_2d_rhs_impl(const struct rimless_wheel_2d_params *p, const double *x, double *dx)
 {
@@ -203,6 +204,7 @@ const char *rimless_wheel_2d_status_message(int status)
     case RIMLESS_WHEEL_2D_NONFINITE: return "non-finite state";
     case RIMLESS_WHEEL_2D_STEP_UNDERFLOW: return "step size underflow";
     case RIMLESS_WHEEL_2D_BAD_INPUT: return "invalid initial state or options";
+    case RIMLESS_WHEEL_2D_NO_RETURN: return "the flow ended at an event that does not return to the section (e.g. a fall)";
     default: return "unknown status";
     }
 }
@@ -441,6 +443,7 @@ int rimless_wheel_2d_return_map_opt(const struct rimless_wheel_2d_params *p, con
     int status;
     if (!ev) ev = &local;
     status = rimless_wheel_2d_flow(p, opt, x_in, xm, ev);
+    if (status == RIMLESS_WHEEL_2D_OK && !rimless_wheel_2d_returns[ev->guard]) status = RIMLESS_WHEEL_2D_NO_RETURN;
     if (status != RIMLESS_WHEEL_2D_OK) {
         int i;
         for (i = 0; i < 2; ++i) x_out[i] = xm[i];

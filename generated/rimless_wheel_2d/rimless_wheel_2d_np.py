@@ -27,6 +27,7 @@ DEFAULTS = (6.0, 0.20943951023931953, 0.5)
 GUARDS = ('downhill', 'uphill')
 DIRECTIONS = (-1, -1)
 TERMINAL = (True, True)
+RETURNS = (True, True)
 SECTION = ('z',)
 
 
@@ -292,8 +293,9 @@ STATUS = {
     3: "non-finite state",
     4: "step size underflow",
     5: "invalid initial state or options",
+    6: "the flow ended at an event that does not return to the section (e.g. a fall)",
 }
-OK, ERR_PARAMS, NO_EVENT, NONFINITE, STEP_UNDERFLOW, BAD_INPUT = range(6)
+OK, ERR_PARAMS, NO_EVENT, NONFINITE, STEP_UNDERFLOW, BAD_INPUT, NO_RETURN = range(7)
 
 _A21 = 1.0 / 5.0
 _A31, _A32 = 3.0 / 40.0, 9.0 / 40.0
@@ -601,8 +603,11 @@ def orbit(s0, p, max_maps=100, tol=1e-10, settle=2, rtol=1e-10, atol=1e-12, t_ma
     quiet = numpy.zeros(x.shape[0], dtype=int)  # consecutive small steps
     converged = numpy.zeros(x.shape[0], dtype=bool)
 
+    returns = numpy.asarray(RETURNS, dtype=bool)
+
     def on_terminal(rows, y_ev, guards, p_rows):
         x_plus = _apply_resets(y_ev, guards, p_rows)
+        x_plus[~returns[guards]] = numpy.nan  # ends the element (reported as NONFINITE, then relabelled)
         s_new = to_section(x_plus, p_rows)
         maps[rows] += 1
         small = numpy.max(numpy.abs(s_new - s_prev[rows]), axis=-1) <= tol * (1.0 + numpy.max(numpy.abs(s_new), axis=-1))
@@ -612,7 +617,9 @@ def orbit(s0, p, max_maps=100, tol=1e-10, settle=2, rtol=1e-10, atol=1e-12, t_ma
         converged[rows] = conv
         return conv | (maps[rows] >= max_maps), x_plus
 
-    _, _, _, status = _run(x, pb, rtol, atol, t_max, max_steps, h_init, on_terminal)
+    _, _, last_guard, status = _run(x, pb, rtol, atol, t_max, max_steps, h_init, on_terminal)
+    status = numpy.where((status == NONFINITE) & ~returns[numpy.maximum(last_guard, 0)] & (last_guard >= 0),
+                         NO_RETURN, status)
     if single:
         return s_prev[0], int(maps[0]), bool(converged[0]), int(status[0])
     return s_prev, maps, converged, status
@@ -624,7 +631,10 @@ def return_map(x, p, rtol=1e-10, atol=1e-12, t_max=1000.0, max_steps=1000000, h_
     Returns ``(x_next, t, guard, status)``; where ``status != 0`` the state is the last one reached.
     """
     xe, t, guard, status = flow(x, p, rtol, atol, t_max, max_steps, h_init)
+    returns = numpy.asarray(RETURNS, dtype=bool)
     if numpy.ndim(status) == 0:
+        if status == OK and not returns[guard]:
+            status = NO_RETURN
         if status == OK:
             xe = RESET_FUNCTIONS[guard](xe, numpy.asarray(p, dtype=float))
             if not numpy.all(numpy.isfinite(xe)):
@@ -632,6 +642,7 @@ def return_map(x, p, rtol=1e-10, atol=1e-12, t_max=1000.0, max_steps=1000000, h_
         return xe, t, guard, status
     _, pb, _ = _batch(numpy.atleast_2d(x), p, NX)
     pb = numpy.broadcast_to(pb, (xe.shape[0], pb.shape[-1]))
+    status = numpy.where((status == OK) & ~returns[numpy.maximum(guard, 0)], NO_RETURN, status)
     ok = status == OK
     xn = xe.copy()
     xn[ok] = _apply_resets(xe[ok], guard[ok], pb[ok])
