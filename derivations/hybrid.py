@@ -138,6 +138,9 @@ class Guess:
     expected: dict = field(default_factory=dict)
     has_period: bool = True
     jacobian: str = "variational"  # or "fd" where the chart is singular at the fixed point
+    # parameter values at which ``section`` is accurate (empty: the target's); a fixed point found
+    # there is carried to the target along the straight path in parameter space by continuation
+    anchor: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)

@@ -44,6 +44,7 @@ from pdtk.derivations.mechanics import (
     planar_rotation,
 )
 from pdtk.derivations.params import Domain, Param, ParamSet, SeedRef
+from pdtk.errors import ParameterError
 
 alpha = sp.Symbol("alpha", real=True)
 I = sp.Symbol("I", nonnegative=True)
@@ -370,19 +371,36 @@ def _build_simplest() -> HybridSystem:
 # Fixed-point guesses: the seed's gaits (Figs 5.5, 5.11, 5.13), refined by Newton
 
 
-def _seed_guess(label, q, note):
-    th, th_sw, om, ow = q
-    return Guess(label, (th, om, ow), note, {"seed_state": list(q)})
+FIG_5_5 = {"slope": 0.009, "inertia": 0.0827, "x": 0.0, "z": 0.878}  # Fig. 5.5 caption
+FIG_5_11 = {"slope": 0.009, "inertia": 0.0001922, "x": 0.0, "z": 0.998}  # Fig. 5.11 caption
+
+
+def _require_downhill(model: str, params) -> None:
+    slope = float(params["slope"])
+    if slope <= 0:
+        raise ParameterError(
+            [
+                f"{model}: slope = {slope:g}: a passive gait needs a downhill slope (slope > 0); "
+                "every heelstrike loses energy that only gravity can restore"
+            ]
+        )
 
 
 def guesses(params) -> list[Guess]:
-    """Starting points near the seed's gaits; other parameters are reached by continuation."""
-    return [_seed_guess("gait", (-0.1847, 3.5110, 0.2080, -0.0220), "period-one gait near Fig. 5.5")]
+    """The seed's gaits as Newton starts at their own parameters (Figs 5.5, 5.11: section
+    (theta_st, theta_st', theta_sw') as printed), carried to ``params`` by continuation."""
+    _require_downhill("walker_2d", params)
+    return [
+        Guess("gait", (-0.1847, 0.2080, -0.0220), "the period-one gait of Fig. 5.5", anchor=FIG_5_5),
+        Guess("double-swing gait", (-0.1924, 0.2043, -0.3061), "Fig. 5.11's double-swing gait", anchor=FIG_5_11),
+        Guess("single-swing gait", (-0.1255, 0.2615, -0.1641), "Fig. 5.11's single-swing gait", anchor=FIG_5_11),
+    ]
 
 
 def simplest_guesses(params) -> list[Guess]:
-    """Both period-one gaits: starts from the small-slope scaling theta* ~ gamma^(1/3)."""
-    from pdtk.derivations.walker_gaits import simplest_gait_guesses
+    """Both period-one gaits, from the small-slope series (:mod:`.walker_asymptotics`)."""
+    _require_downhill("simplest_walker", params)
+    from pdtk.derivations.walker_asymptotics import simplest_gait_guesses
 
     return simplest_gait_guesses(params)
 

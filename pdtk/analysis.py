@@ -7,12 +7,13 @@ the section chart is singular at the fixed point).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from pdtk.derivations.hybrid import Guess, Model
-from pdtk.numerics import hybrid
+from pdtk.numerics import continuation, hybrid
 from pdtk.numerics.fixedpoints import FixedPoint, multipliers, newton
 from pdtk.numerics.system import NumericSystem
 
@@ -98,7 +99,11 @@ def refine(system: NumericSystem, p, guess: Guess, **kw) -> FixedPointReport:
     res = newton(resid, jac, s0)
     if not res.converged:
         return FixedPointReport(
-            guess.label, guess.note, False, f"Newton failed: {res.message}", expected=guess.expected
+            guess.label,
+            guess.note,
+            False,
+            f"no fixed point found: Newton did not converge ({res.message})",
+            expected=guess.expected,
         )
     s = res.x
     r = _checked_map(system, s, p, **kw)
@@ -116,9 +121,51 @@ def refine(system: NumericSystem, p, guess: Guess, **kw) -> FixedPointReport:
 
 
 def fixed_points(model: Model, params, system: NumericSystem | None = None, **kw) -> list[FixedPointReport]:
-    """Every fixed point the model predicts at ``params``, each refined numerically."""
+    """Every fixed point the model predicts at ``params``, each refined numerically.
+
+    A guess made at other parameters (``Guess.anchor``) is first carried to ``params`` by
+    continuation along the straight path between them; a family that folds back or ends on the
+    way is reported as not found, with the reason. Guesses that converge to the same fixed point
+    are reported once.
+    """
     if model.guesses is None:
         raise ValueError(f"model `{model.name}` declares no fixed-point guesses")
     system = system or NumericSystem.of(model)
     p = system.params(params)
-    return [refine(system, p, g, **kw) for g in model.guesses(params)]
+    reports: list[FixedPointReport] = []
+    for guess in model.guesses(params):
+        if guess.anchor:
+            p0 = system.params(params.replace(**guess.anchor))
+            if not np.array_equal(p0, p):
+                s, why = carry(model, guess.section, p0, p)
+                if s is None:
+                    reports.append(FixedPointReport(guess.label, guess.note, False, why, expected=guess.expected))
+                    continue
+                guess = dataclasses.replace(guess, section=tuple(s))
+        report = refine(system, p, guess, **kw)
+        twin = next((r for r in reports if report.found and r.found and _same(r.section, report.section)), None)
+        if twin is not None:
+            report = FixedPointReport(guess.label, guess.note, False, f"the same fixed point as `{twin.label}`")
+        reports.append(report)
+    return reports
+
+
+def carry(model: Model, s0, p0: np.ndarray, p1: np.ndarray) -> tuple[np.ndarray | None, str]:
+    """A fixed point near ``s0`` at parameters ``p0`` followed to ``p1`` (pseudo-arclength
+    continuation on the generated simulator, C when a compiler is available)."""
+    from pdtk.codegen import fastest
+
+    sim = fastest(model)
+    step = continuation.simulator_step(sim, lambda t: p0 + t * (p1 - p0), rtol=1e-11, atol=1e-13)
+    s, why, t = continuation.homotopy(step, np.asarray(s0, dtype=float))
+    if s is None:
+
+        def at(v):
+            return ", ".join(f"{prm.name}={x:.6g}" for prm, x in zip(model.params, v))
+
+        return None, f"no fixed point found: following it from ({at(p0)}), {why} at ({at(p0 + t * (p1 - p0))})"
+    return s, why
+
+
+def _same(a, b, tol: float = 1e-7) -> bool:
+    return bool(np.max(np.abs(np.asarray(a) - np.asarray(b))) <= tol)
