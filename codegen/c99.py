@@ -73,6 +73,11 @@ void {pre}_to_section(const struct {pre}_params *p, const double *x, double *s);
 void {pre}_from_section(const struct {pre}_params *p, const double *s, double *x);
 int {pre}_section_map(const struct {pre}_params *p, const struct {pre}_options *opt, const double *s_in,
     double *s_out, struct {pre}_event *ev);
+/* Iterate the section map from s0 until `settle` successive steps each move less than tol
+   (relative to 1 + |s|), or max_maps steps are taken. s_out: the last section point; *maps: the
+   steps taken; *converged: 1 if it settled. Returns the status of the last step. */
+int {pre}_orbit(const struct {pre}_params *p, const struct {pre}_options *opt, const double *s0,
+    long max_maps, double tol, int settle, double *s_out, long *maps, int *converged);
 """
         return f"""{self.header_comment()}
 #ifndef PDTK_{P}_H
@@ -221,6 +226,34 @@ int {pre}_return_map(const struct {pre}_params *p, const double *x_in, double *x
     if (status != {P}_OK) return status;
     {pre}_to_section(p, xn, s_out);
     return {pre}_all_finite(xn) ? {P}_OK : {P}_NONFINITE;
+}}
+
+int {pre}_orbit(const struct {pre}_params *p, const struct {pre}_options *opt, const double *s0,
+    long max_maps, double tol, int settle, double *s_out, long *maps, int *converged)
+{{
+    double s[{ns}], sn[{ns}];
+    int i, quiet = 0, status = {P}_OK;
+    for (i = 0; i < {ns}; ++i) s[i] = s0[i];
+    *maps = 0;
+    *converged = 0;
+    while (*maps < max_maps) {{
+        double step = 0.0, size = 0.0;
+        status = {pre}_section_map(p, opt, s, sn, 0);
+        if (status != {P}_OK) break;
+        ++*maps;
+        for (i = 0; i < {ns}; ++i) {{
+            step = fmax(step, fabs(sn[i] - s[i]));
+            size = fmax(size, fabs(sn[i]));
+            s[i] = sn[i];
+        }}
+        quiet = step <= tol * (1.0 + size) ? quiet + 1 : 0;
+        if (quiet >= settle) {{
+            *converged = 1;
+            break;
+        }}
+    }}
+    for (i = 0; i < {ns}; ++i) s_out[i] = s[i];
+    return status;
 }}
 """)
         return "\n".join(out).rstrip() + "\n"

@@ -123,6 +123,12 @@ class CLibrary:
                     ("section_map", [dptr, ctypes.POINTER(Options), dptr, dptr, ctypes.POINTER(Event)], ctypes.c_int),
                     ("to_section", [dptr, dptr, dptr], None),
                     ("from_section", [dptr, dptr, dptr], None),
+                    (
+                        "orbit",
+                        [dptr, ctypes.POINTER(Options), dptr, ctypes.c_long, ctypes.c_double, ctypes.c_int]
+                        + [dptr, ctypes.POINTER(ctypes.c_long), ctypes.POINTER(ctypes.c_int)],
+                        ctypes.c_int,
+                    ),
                 ]
                 if ns
                 else []
@@ -184,6 +190,25 @@ class CLibrary:
 
     def section_map(self, s, p, **opts):
         return self._mapcall("section_map", s, p, self.ns, self.ns, **opts)
+
+    def orbit(self, s0, p, max_maps=100, tol=1e-10, settle=2, **opts):
+        """(s_last, maps, converged, status) like the numpy module's ``orbit`` (one state)."""
+        s0, sp_ = self._d(s0, self.ns)
+        p, pp = self._d(p, self.np)
+        out = np.empty(self.ns)
+        maps, conv = ctypes.c_long(0), ctypes.c_int(0)
+        status = getattr(self.lib, f"{self.prefix}_orbit")(
+            pp,
+            ctypes.byref(self.options(**opts)),
+            sp_,
+            int(max_maps),
+            float(tol),
+            int(settle),
+            out.ctypes.data_as(self._dptr),
+            ctypes.byref(maps),
+            ctypes.byref(conv),
+        )
+        return out, int(maps.value), bool(conv.value), status
 
     def status_message(self, status: int) -> str:
         return getattr(self.lib, f"{self.prefix}_status_message")(status).decode()

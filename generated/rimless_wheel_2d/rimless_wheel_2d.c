@@ -490,3 +490,31 @@ int rimless_wheel_2d_section_map(const struct rimless_wheel_2d_params *p, const 
     rimless_wheel_2d_to_section(p, xn, s_out);
     return rimless_wheel_2d_all_finite(xn) ? RIMLESS_WHEEL_2D_OK : RIMLESS_WHEEL_2D_NONFINITE;
 }
+
+int rimless_wheel_2d_orbit(const struct rimless_wheel_2d_params *p, const struct rimless_wheel_2d_options *opt, const double *s0,
+    long max_maps, double tol, int settle, double *s_out, long *maps, int *converged)
+{
+    double s[1], sn[1];
+    int i, quiet = 0, status = RIMLESS_WHEEL_2D_OK;
+    for (i = 0; i < 1; ++i) s[i] = s0[i];
+    *maps = 0;
+    *converged = 0;
+    while (*maps < max_maps) {
+        double step = 0.0, size = 0.0;
+        status = rimless_wheel_2d_section_map(p, opt, s, sn, 0);
+        if (status != RIMLESS_WHEEL_2D_OK) break;
+        ++*maps;
+        for (i = 0; i < 1; ++i) {
+            step = fmax(step, fabs(sn[i] - s[i]));
+            size = fmax(size, fabs(sn[i]));
+            s[i] = sn[i];
+        }
+        quiet = step <= tol * (1.0 + size) ? quiet + 1 : 0;
+        if (quiet >= settle) {
+            *converged = 1;
+            break;
+        }
+    }
+    for (i = 0; i < 1; ++i) s_out[i] = s[i];
+    return status;
+}

@@ -79,5 +79,10 @@ void rimless_wheel_2d_to_section(const struct rimless_wheel_2d_params *p, const 
 void rimless_wheel_2d_from_section(const struct rimless_wheel_2d_params *p, const double *s, double *x);
 int rimless_wheel_2d_section_map(const struct rimless_wheel_2d_params *p, const struct rimless_wheel_2d_options *opt, const double *s_in,
     double *s_out, struct rimless_wheel_2d_event *ev);
+/* Iterate the section map from s0 until `settle` successive steps each move less than tol
+   (relative to 1 + |s|), or max_maps steps are taken. s_out: the last section point; *maps: the
+   steps taken; *converged: 1 if it settled. Returns the status of the last step. */
+int rimless_wheel_2d_orbit(const struct rimless_wheel_2d_params *p, const struct rimless_wheel_2d_options *opt, const double *s0,
+    long max_maps, double tol, int settle, double *s_out, long *maps, int *converged);
 
 #endif

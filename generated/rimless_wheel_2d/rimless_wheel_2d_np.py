@@ -608,12 +608,13 @@ def orbit(s0, p, max_maps=100, tol=1e-10, settle=2, rtol=1e-10, atol=1e-12, t_ma
     def on_terminal(rows, y_ev, guards, p_rows):
         x_plus = _apply_resets(y_ev, guards, p_rows)
         x_plus[~returns[guards]] = numpy.nan  # ends the element (reported as NONFINITE, then relabelled)
+        back = returns[guards]  # a fall ends the element; s_prev keeps its last section point
         s_new = to_section(x_plus, p_rows)
-        maps[rows] += 1
+        maps[rows] += back
         small = numpy.max(numpy.abs(s_new - s_prev[rows]), axis=-1) <= tol * (1.0 + numpy.max(numpy.abs(s_new), axis=-1))
         quiet[rows] = numpy.where(small, quiet[rows] + 1, 0)
         conv = quiet[rows] >= settle
-        s_prev[rows] = s_new
+        s_prev[rows] = numpy.where(back[:, None], s_new, s_prev[rows])
         converged[rows] = conv
         return conv | (maps[rows] >= max_maps), x_plus
 

@@ -493,3 +493,31 @@ int simplest_walker_section_map(const struct simplest_walker_params *p, const st
     simplest_walker_to_section(p, xn, s_out);
     return simplest_walker_all_finite(xn) ? SIMPLEST_WALKER_OK : SIMPLEST_WALKER_NONFINITE;
 }
+
+int simplest_walker_orbit(const struct simplest_walker_params *p, const struct simplest_walker_options *opt, const double *s0,
+    long max_maps, double tol, int settle, double *s_out, long *maps, int *converged)
+{
+    double s[3], sn[3];
+    int i, quiet = 0, status = SIMPLEST_WALKER_OK;
+    for (i = 0; i < 3; ++i) s[i] = s0[i];
+    *maps = 0;
+    *converged = 0;
+    while (*maps < max_maps) {
+        double step = 0.0, size = 0.0;
+        status = simplest_walker_section_map(p, opt, s, sn, 0);
+        if (status != SIMPLEST_WALKER_OK) break;
+        ++*maps;
+        for (i = 0; i < 3; ++i) {
+            step = fmax(step, fabs(sn[i] - s[i]));
+            size = fmax(size, fabs(sn[i]));
+            s[i] = sn[i];
+        }
+        quiet = step <= tol * (1.0 + size) ? quiet + 1 : 0;
+        if (quiet >= settle) {
+            *converged = 1;
+            break;
+        }
+    }
+    for (i = 0; i < 3; ++i) s_out[i] = s[i];
+    return status;
+}

@@ -77,5 +77,10 @@ void simplest_walker_to_section(const struct simplest_walker_params *p, const do
 void simplest_walker_from_section(const struct simplest_walker_params *p, const double *s, double *x);
 int simplest_walker_section_map(const struct simplest_walker_params *p, const struct simplest_walker_options *opt, const double *s_in,
     double *s_out, struct simplest_walker_event *ev);
+/* Iterate the section map from s0 until `settle` successive steps each move less than tol
+   (relative to 1 + |s|), or max_maps steps are taken. s_out: the last section point; *maps: the
+   steps taken; *converged: 1 if it settled. Returns the status of the last step. */
+int simplest_walker_orbit(const struct simplest_walker_params *p, const struct simplest_walker_options *opt, const double *s0,
+    long max_maps, double tol, int settle, double *s_out, long *maps, int *converged);
 
 #endif

@@ -554,3 +554,31 @@ int walker_2d_section_map(const struct walker_2d_params *p, const struct walker_
     walker_2d_to_section(p, xn, s_out);
     return walker_2d_all_finite(xn) ? WALKER_2D_OK : WALKER_2D_NONFINITE;
 }
+
+int walker_2d_orbit(const struct walker_2d_params *p, const struct walker_2d_options *opt, const double *s0,
+    long max_maps, double tol, int settle, double *s_out, long *maps, int *converged)
+{
+    double s[3], sn[3];
+    int i, quiet = 0, status = WALKER_2D_OK;
+    for (i = 0; i < 3; ++i) s[i] = s0[i];
+    *maps = 0;
+    *converged = 0;
+    while (*maps < max_maps) {
+        double step = 0.0, size = 0.0;
+        status = walker_2d_section_map(p, opt, s, sn, 0);
+        if (status != WALKER_2D_OK) break;
+        ++*maps;
+        for (i = 0; i < 3; ++i) {
+            step = fmax(step, fabs(sn[i] - s[i]));
+            size = fmax(size, fabs(sn[i]));
+            s[i] = sn[i];
+        }
+        quiet = step <= tol * (1.0 + size) ? quiet + 1 : 0;
+        if (quiet >= settle) {
+            *converged = 1;
+            break;
+        }
+    }
+    for (i = 0; i < 3; ++i) s_out[i] = s[i];
+    return status;
+}

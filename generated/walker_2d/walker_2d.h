@@ -83,5 +83,10 @@ void walker_2d_to_section(const struct walker_2d_params *p, const double *x, dou
 void walker_2d_from_section(const struct walker_2d_params *p, const double *s, double *x);
 int walker_2d_section_map(const struct walker_2d_params *p, const struct walker_2d_options *opt, const double *s_in,
     double *s_out, struct walker_2d_event *ev);
+/* Iterate the section map from s0 until `settle` successive steps each move less than tol
+   (relative to 1 + |s|), or max_maps steps are taken. s_out: the last section point; *maps: the
+   steps taken; *converged: 1 if it settled. Returns the status of the last step. */
+int walker_2d_orbit(const struct walker_2d_params *p, const struct walker_2d_options *opt, const double *s0,
+    long max_maps, double tol, int settle, double *s_out, long *maps, int *converged);
 
 #endif
