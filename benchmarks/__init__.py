@@ -12,6 +12,8 @@ BENCHMARKS = {
     "numpy_batch_vs_python_loop": "pdtk.benchmarks.rimless_wheel_2d:numpy_batch_vs_python_loop",
     "basin_grid_1e6": "pdtk.benchmarks.rimless_wheel_2d:basin_grid_1e6",
     "regenerate_time": "pdtk.benchmarks.rimless_wheel_2d:regenerate_time",
+    "simplest_basin_200": "pdtk.benchmarks.walker_2d:simplest_basin_200",
+    "fig5_10_sweep": "pdtk.benchmarks.walker_2d:fig5_10_sweep",
 }
 
 

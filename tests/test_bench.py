@@ -8,7 +8,15 @@ pytestmark = pytest.mark.bench
 
 
 @pytest.mark.parametrize(
-    "name", ["c_return_map_vs_scipy", "numpy_batch_vs_python_loop", "basin_grid_1e6", "regenerate_time"]
+    "name",
+    [
+        "c_return_map_vs_scipy",
+        "numpy_batch_vs_python_loop",
+        "basin_grid_1e6",
+        "regenerate_time",
+        "simplest_basin_200",
+        "fig5_10_sweep",
+    ],
 )
 def test_benchmark_target(name):
     (result,) = run_benchmarks(only=name)

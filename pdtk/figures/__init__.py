@@ -30,6 +30,10 @@ def _rw(name: str, title: str, function: str) -> Figure:
     return Figure(name, title, "pdtk.figures.rimless_wheel_2d", function)
 
 
+def _wk(name: str, title: str, function: str) -> Figure:
+    return Figure(name, title, "pdtk.figures.walker_2d", function)
+
+
 FIGURES: dict[str, Figure] = {
     f.name: f
     for f in [
@@ -41,13 +45,25 @@ FIGURES: dict[str, Figure] = {
         ),
         _rw("fig2.26", "Energy balance: KE lost per collision vs PE gained per step (Coleman Fig. 2.26)", "fig_2_26"),
         _rw("fig2.31", "Average speed and acceleration at the limit cycle against n (Coleman Fig. 2.31)", "fig_2_31"),
+        _wk("fig5.5", "2D walker gait: leg angles over one step, phase portrait (Coleman Fig. 5.5)", "fig_5_5"),
+        _wk("fig5.6", "Gait family against the leg inertia I (Coleman Fig. 5.6)", "fig_5_6"),
+        _wk("fig5.7", "Gait family against the centre-of-mass height z (Coleman Fig. 5.7)", "fig_5_7"),
+        _wk("fig5.8", "Gait family against the centre-of-mass offset x (Coleman Fig. 5.8)", "fig_5_8"),
+        _wk("fig5.9", "Root locus of the multipliers against x, up to the fold (Coleman Fig. 5.9)", "fig_5_9"),
+        _wk("fig5.10", "Gait family against the slope (Coleman Fig. 5.10)", "fig_5_10"),
+        _wk("fig5.11", "Double-swing and single-swing gaits (Coleman Fig. 5.11)", "fig_5_11"),
+        _wk("fig5.13", "The simplest walker's gait at slope 0.009 (Coleman Fig. 5.13)", "fig_5_13"),
+        _wk("simplest.bifurcation", "Simplest walker: period doubling into chaos against the slope", "bifurcation"),
+        _wk("simplest.basin", "Simplest walker: basin of attraction in (theta, theta') at slope 0.009", "basin"),
     ]
 }
 
 
 def _normalise(name: str) -> str:
-    key = name.lower().replace("_", ".").removeprefix("fig").strip(".")
-    return f"fig{key}"
+    key = name.lower().replace("_", ".")
+    if key in FIGURES:
+        return key
+    return f"fig{key.removeprefix('fig').strip('.')}"
 
 
 def make_figure(
