@@ -373,8 +373,12 @@ def switch_period_doubling(
     for side in (1.0, -1.0):
         lam = bif.lam + side * dlam
         s_one, ok1 = correct(one, bif.s, lam, tol)
-        for sign in (1.0, -1.0):
-            s2, ok = correct(two, (s_one if ok1 else bif.s) + sign * amplitude * v, lam, tol)
-            if ok and (not ok1 or np.linalg.norm(s2 - s_one) > 1e-3 * amplitude):
-                return s2, lam
+        for scale in (1.0, 3.0, 10.0, 30.0):  # the orbit's size is not known in advance
+            for sign in (1.0, -1.0):
+                # near the bifurcation P^2 - I is nearly singular along v: a loose tolerance would
+                # accept points still creeping towards the period-k orbit (also a fixed point of P^2)
+                start = (s_one if ok1 else bif.s) + sign * scale * amplitude * v
+                s2, ok = correct(two, start, lam, tol * 1e-3, max_iter=60)
+                if ok and np.linalg.norm(one(s2, lam)[0] - s2) > 1e-2 * amplitude:
+                    return s2, lam
     return None

@@ -256,3 +256,14 @@ def test_generated_parameter_checks_match_the_declaration(values, backends):
         valid = False
     assert bool(npm.params_valid(vec)) is valid
     assert (clib.check_params(vec) == 0) is valid
+
+
+def test_c_and_numpy_orbits_agree_on_walking_and_falling(cc):
+    """The generated orbit() of both backends: same stride counts, same last section point, same
+    outcome (settled on the gait, or fallen with the last section point kept)."""
+    c, n = compile("simplest_walker", "c"), compile("simplest_walker", "numpy")
+    p = np.array([0.009])
+    for s0, walks in (([-0.2003, 0.1998, -0.0158], True), ([-0.19, 0.2, -0.015], False)):
+        rc, rn = c.orbit(np.array(s0), p, max_maps=60, tol=1e-8), n.orbit(np.array(s0), p, max_maps=60, tol=1e-8)
+        assert rc[1] == rn[1] and rc[2] == rn[2] == walks and rc[3] == rn[3] == (0 if walks else 6)
+        assert np.allclose(rc[0], rn[0], atol=1e-8)
