@@ -259,10 +259,16 @@ class ClosedForms:
         self.seed_T = _seed_t()
 
     def summary(self) -> dict[str, sp.Expr]:
+        def diff(a, b):
+            return (a - b).applyfunc(lambda e: sp.simplify(sp.expand_trig(e)))
+
         return {
             "M (eq. 5.6, derived)": self.mass_matrix,
+            "M - M as printed (eq. 5.6; the typo in M11)": diff(self.mass_matrix, self.seed_mass_matrix),
             "V (eq. 5.7, derived)": self.V,
+            "V - V as printed (eq. 5.7; signs of V13, V21)": diff(self.V, self.seed_V),
             "G (eq. 5.8, derived)": self.G,
+            "G - G as printed (eq. 5.8)": diff(self.G, self.seed_G),
             "T (eq. 5.17, derived; in theta_st-, theta_sw-)": self.T,
         }
 
@@ -416,12 +422,21 @@ MODEL = Model(
     doc=__doc__ or "",
 )
 
+
+def simplest_closed_forms():
+    """The small-slope series of both gaits (:mod:`.walker_asymptotics`)."""
+    from pdtk.derivations.walker_asymptotics import SeriesForms
+
+    return SeriesForms()
+
+
 SIMPLEST_WALKER = Model(
     name="simplest_walker",
     title="the simplest walking model (point masses, eta -> 0)",
     source="Coleman 1998, Sec. 5.5; Garcia et al. 1998",
     params=SIMPLEST_PARAMS,
     build=_build_simplest,
+    closed_forms=simplest_closed_forms,
     guesses=simplest_guesses,
     parent="walker_2d",
     fixed={"x": 0.0, "z": 1.0, "inertia": 0.0},

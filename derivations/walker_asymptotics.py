@@ -55,14 +55,14 @@ def _base() -> dict:
 
 @functools.cache
 def expansion(order: int = 7, multiplier_order: int | None = None) -> dict[str, GaitSeries]:
-    """Both gaits to ``O(eps^order)`` (the multipliers to ``multiplier_order``, default order - 2;
-    0 skips them). Keys: ``"short"`` and ``"long"`` (by the leading step time)."""
+    """Both gaits to ``O(eps^order)``; the Jacobian to ``eps^multiplier_order`` inclusive (default
+    order - 1; 0 skips the multipliers). Keys: ``"short"`` and ``"long"`` (by the leading step time)."""
     system = w.SIMPLEST_WALKER.derive()
     pe = PeriodicExpansion(system, _base(), GAMMA, (0, -1), order=order)
     roots = sorted(pe.tau0_roots(0.5, 6.6))
     if len(roots) != 2:
         raise RuntimeError(f"expected two gait families with tau_0 < 6.6, found tau_0 = {roots}")
-    m_order = order - 2 if multiplier_order is None else multiplier_order
+    m_order = order - 1 if multiplier_order is None else multiplier_order
     out = {}
     for name, tau0 in zip(("short", "long"), roots):
         ex = pe.expand(tau0)
@@ -73,7 +73,7 @@ def expansion(order: int = 7, multiplier_order: int | None = None) -> dict[str, 
             jac = pe.jacobian(ex, m_order)
             X = sp.Symbol("X")
             mults = tuple(
-                compose(solve_implicit(F, X, EPS, m_order - 1) + Series.exact(lam0, EPS), eps_of_gamma)
+                compose(solve_implicit(F, X, EPS, m_order + 1) + Series.exact(lam0, EPS), eps_of_gamma)
                 for lam0, F in pe.multipliers(jac, m_order)
                 if abs(lam0) > 1e-20
             )
@@ -110,3 +110,19 @@ def simplest_gait_guesses(params) -> list[Guess]:
         )
         for name in ("long", "short")
     ]
+
+
+class SeriesForms:
+    """The closed forms ``pdtk derive simplest_walker`` prints: both gaits' Puiseux series."""
+
+    def __init__(self, order: int = 7):
+        self.gaits = expansion(order)
+
+    def summary(self) -> dict[str, sp.Expr]:
+        out = {}
+        for name, g in self.gaits.items():
+            quantities = [("theta_st*", g.theta), ("theta_st'*", g.omega_st), ("theta_sw'*", g.omega_sw)]
+            quantities += [("tau*", g.period)] + [(f"multiplier {k + 1}", m) for k, m in enumerate(g.multipliers)]
+            for label, ser in quantities:
+                out[f"{name}-period gait {label}"] = ser.expr() + sp.Order(GAMMA**ser.order, (GAMMA, 0))
+        return out

@@ -327,16 +327,16 @@ class PeriodicExpansion:
             Q[d] = rows
         A = mpmath.matrix([[self._numbers(self.A[i, j]) for j in range(n)] for i in range(n)])
         flow = LinearFlow(A * T, reg)
-        # [Df]_j along the orbit
+        # [Df]_m along the orbit: every homogeneous part of degree d <= m contributes at order m
+        # (a degree-2 monomial y_1 y_3 is order 4)
         dfs = {0: [[ExpPoly.const(reg, A[i, j]) for j in range(n)] for i in range(n)]}
-        for jj in range(1, order + 1):
-            dfs[jj] = [
-                [
-                    self._poly_order(Q[jj][i][c], jj, exp.y, exp.gamma, reg) if Q[jj][i][c] else ExpPoly(reg)
-                    for c in range(n)
-                ]
-                for i in range(n)
-            ]
+        for m in range(1, order + 1):
+            dfs[m] = [[ExpPoly(reg) for _ in range(n)] for _ in range(n)]
+            for d in range(1, m + 1):
+                for i in range(n):
+                    for c in range(n):
+                        if Q[d][i][c]:
+                            dfs[m][i][c] = dfs[m][i][c] + self._poly_order(Q[d][i][c], m, exp.y, exp.gamma, reg)
         phis = {0: [flow.homogeneous([1 if r == c else 0 for r in range(n)]) for c in range(n)]}  # columns
         for k in range(1, order + 1):
             cols = []

@@ -89,3 +89,33 @@ def test_series_arithmetic_tracks_orders():
     assert sp.simplify(quot.expr() - expand(2 * sp.sqrt(eps) / (1 + eps), eps, sp.Rational(5, 2)).expr()) == 0
     root = a ** sp.Rational(1, 2)
     assert root.order == 4 and root.coefficient(1) == sp.Rational(1, 2)
+
+
+def test_walker_jacobian_series_is_right_order_by_order():
+    """The simplest walker's section-map Jacobian as a series in eps, truncated after eps^2 and
+    after eps^4, against the mpmath Jacobian at gamma(eps): errors shrink as eps^4 and eps^6
+    (a missing cross term y_1 y_3 once left an eps^4 error in the eps^4 truncation)."""
+    import mpmath
+    import numpy as np
+
+    from pdtk.derivations import walker_2d as w
+    from pdtk.numerics.highprec import MPHybrid
+    from pdtk.perturbation.periodic import EPS, PeriodicExpansion
+
+    system = w.SIMPLEST_WALKER.derive()
+    base = {w.theta_st: 0, w.theta_sw: sp.pi, w.omega_st: 0, w.omega_sw: 0}
+    pe = PeriodicExpansion(system, base, w.alpha, (0, -1), order=5)
+    ex = pe.expand(sorted(pe.tau0_roots(0.5, 6.6))[1])
+    jac = pe.jacobian(ex, 4)
+    epss = (0.01, 0.005)
+    numeric = []
+    for e in epss:
+        slope = mpmath.mpf(sum(float(c) * e**k for k, c in enumerate(ex.gamma)))
+        start = [sum(float(s[i]) * e**k for k, s in enumerate(ex.section)) for i in range(3)]
+        numeric.append(np.array(MPHybrid(system, {"slope": slope}, 25).fixed_point(start).jacobian.tolist(), float))
+    for keep, rate in ((2, 4), (4, 6)):
+        trunc = jac.applyfunc(
+            lambda x, keep=keep: sum(x.coeff(EPS, k) * EPS**k for k in range(1, keep + 1)) + x.subs(EPS, 0)
+        )
+        errs = [np.max(np.abs(n - np.array(trunc.subs(EPS, e).evalf(25), float))) for e, n in zip(epss, numeric)]
+        assert math.log(errs[0] / errs[1]) / math.log(2) == pytest.approx(rate, abs=0.1)

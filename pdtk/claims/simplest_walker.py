@@ -27,7 +27,7 @@ SCIPY = "scipy DOP853, Newton, variational + saltation"
 C_FD = "generated C, Newton, central differences"
 MP = "mpmath Taylor integration, 40 digits (error: 40 vs 30 digits)"
 FIG_5_13 = {"slope": 0.009}
-SERIES_ORDER = 7  # in eps; the multipliers to order 5
+SERIES_ORDER = 7  # in eps; the Jacobian to eps^6
 STATE = {w.theta_st: 0.21, w.theta_sw: 2.9, w.omega_st: -0.33, w.omega_sw: 0.41, w.alpha: 0.013}
 ETA_SMALL = sp.Rational(1, 10**9)
 
@@ -131,12 +131,16 @@ def numeric_gaits(name: str) -> tuple:
 
 @functools.cache
 def numeric_multipliers(name: str, gammas: tuple) -> tuple:
-    """scipy multipliers (variational equations) of family ``name`` at ``gammas``."""
+    """Multipliers of family ``name`` at ``gammas`` by the mpmath Taylor integrator at 25 digits
+    (variational equations; the series' high orders need errors far below double precision's
+    finite differences), the zero one dropped."""
+    from pdtk.numerics.highprec import MPHybrid
+
     g = series()[name]
     out = []
     for y in gammas:
-        rep = st.gait("simplest_walker", {"slope": y}, g.section(y))
-        out.append(tuple(m for m in rep.fixed_point.multipliers if abs(m) > 1e-6))
+        fp = MPHybrid(simplest(), {"slope": y}, 25).fixed_point(g.section(y))
+        out.append(tuple(complex(m) for m in fp.multipliers if abs(m) > 1e-6))
     return tuple(out)
 
 
@@ -165,13 +169,12 @@ def observed(name: str, q: str, k: int) -> float:
     return math.log(errs[i] / errs[i + 1]) / math.log(GAMMAS[i] / GAMMAS[i + 1])
 
 
-MULT_GAMMAS = (4e-6, 1e-6, 2.5e-7)
+MULT_GAMMAS = (1e-6, 5e-7, 2.5e-7)
 
 
 def observed_multiplier(name: str, j: int, k: int) -> float:
-    """As :func:`observed` for multiplier ``j`` (continued from its slope-0 value), scipy gaits."""
-    ser = series()[name].multipliers[j]
-    tr = _truncated(ser, k) if k < len(ser.terms) else ser
+    """As :func:`observed` for multiplier ``j`` (continued from its slope-0 value), mpmath gaits."""
+    tr = _truncated(series()[name].multipliers[j], k)
     values = numeric_multipliers(name, MULT_GAMMAS)
     errs = []
     for y, mults in zip(MULT_GAMMAS, values):
@@ -470,30 +473,19 @@ def claims() -> list[Claim]:
                     )
                 )
         for j in range(2):
-            add(
-                Claim(
-                    f"series_{name}_multiplier{j + 1}_order1",
-                    f"{name}-period gait: multiplier {j + 1} series truncated after its constant term: error ~ "
-                    "gamma^(2/3)",
-                    analytic=lambda name=name, j=j: float(series()[name].multipliers[j].terms[1][0]),
-                    numeric=lambda name=name, j=j: observed_multiplier(name, j, 1),
-                    tol=0.02,
-                    analytic_label="exponent of the first dropped term",
-                    numeric_label="observed rate against scipy multipliers",
+            for k in range(1, len(series()[name].multipliers[j].terms)):
+                add(
+                    Claim(
+                        f"series_{name}_multiplier{j + 1}_order{k}",
+                        f"{name}-period gait: multiplier {j + 1} series truncated after {k} term(s): the error "
+                        "shrinks as gamma^(next exponent)",
+                        analytic=lambda name=name, j=j, k=k: float(series()[name].multipliers[j].terms[k][0]),
+                        numeric=lambda name=name, j=j, k=k: observed_multiplier(name, j, k),
+                        tol=0.02,
+                        analytic_label="exponent of the first dropped term",
+                        numeric_label="observed rate against mpmath (25 digits) multipliers",
+                    )
                 )
-            )
-            add(
-                Claim(
-                    f"series_{name}_multiplier{j + 1}_order2",
-                    f"{name}-period gait: multiplier {j + 1} series to gamma^(2/3): error shrinks faster than "
-                    "gamma^(4/3) allows",
-                    analytic=lambda name=name, j=j: float(series()[name].multipliers[j].order),
-                    numeric=lambda name=name, j=j: min(observed_multiplier(name, j, 2), 4 / 3),
-                    tol=0.03,
-                    analytic_label="truncation order of the series",
-                    numeric_label="observed rate (capped at the order) against scipy multipliers",
-                )
-            )
 
     # --- bifurcations --------------------------------------------------------------------------------
     labels = ("period_doubling", "period2_doubling", "period4_doubling")
