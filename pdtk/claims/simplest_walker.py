@@ -198,13 +198,6 @@ def leading_exponent(name: str) -> float:
     return math.log(abs(c1.section[0]) / abs(c2.section[0])) / math.log(y1 / y2)
 
 
-def tau0_limit(name: str) -> float:
-    """tau*(gamma) extrapolated to gamma = 0, removing the gamma^(2/3) correction (C gaits)."""
-    (y1, c1), (y2, c2) = list(zip(GAMMAS, numeric_gaits(name)))[-2:]
-    r = (y1 / y2) ** (2 / 3)
-    return (r * c2.period - c1.period) / (r - 1)
-
-
 # -- bifurcations -------------------------------------------------------------------------------
 
 
@@ -430,7 +423,7 @@ def claims() -> list[Claim]:
                 f"series_{name}_tau0",
                 f"{name}-period gait: step period as slope -> 0 (root of the order-one condition)",
                 analytic=lambda name=name: float(series()[name].tau0),
-                numeric=lambda name=name: tau0_limit(name),
+                numeric=lambda name=name: richardson(name, "period", 0.0),
                 tol=1e-7,
                 analytic_label="perturbation layer, order-one condition",
                 numeric_label="C gaits at slopes 1e-3/4^k, extrapolated",
