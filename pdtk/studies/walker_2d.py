@@ -361,7 +361,6 @@ def basin_grid(
     workers: int | None = None,
     store=None,
     progress=None,
-    **kw,
 ) -> np.ndarray:
     """The basin on the grid thetas x rates, split by rows over the sweep executor."""
     from pdtk.numerics.executor import run_tasks
