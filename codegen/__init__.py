@@ -64,7 +64,8 @@ def compile(model, backend: str = "numpy"):  # noqa: A001 - the design's name
     header, source = c99.render(system)
     path = build(system.name, header, source)
     ns = len(system.section.coords) if system.section is not None else 0
-    return CLibrary(path, system.name, system.nx, len(system.params), [g.name for g in system.guards], ns)
+    guards = [g.name for g in system.guards]
+    return CLibrary(path, system.name, system.nx, len(system.params), guards, ns, len(system.outputs))
 
 
 def fastest(model):

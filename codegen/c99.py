@@ -65,6 +65,16 @@ class _Emitter:
             f"void {pre}_reset_{g.name}(const struct {pre}_params *p, const double *x_minus, double *x_plus);"
             for g in s.guards
         )
+        output_decls = ""
+        if s.outputs:
+            names = "\n".join(f" *   out[{i}] {o.name}: {o.doc}" for i, o in enumerate(s.outputs))
+            output_decls = f"""
+#define {P}_NO {len(s.outputs)}
+/* Outputs of the state:
+{names}
+ */
+void {pre}_outputs(const struct {pre}_params *p, const double *x, double *out);
+"""
         section_decls = ""
         if s.section is not None:
             section_decls = f"""
@@ -129,7 +139,10 @@ int {pre}_flow(const struct {pre}_params *p, const struct {pre}_options *opt, co
 int {pre}_return_map_opt(const struct {pre}_params *p, const struct {pre}_options *opt, const double *x_in,
     double *x_out, struct {pre}_event *ev);
 int {pre}_return_map(const struct {pre}_params *p, const double *x_in, double *x_out);
-{section_decls}
+/* The state at n non-decreasing times (rows of xs, n x {P}_NX); a terminal event ends it early. */
+int {pre}_trajectory(const struct {pre}_params *p, const struct {pre}_options *opt, const double *x0, long n,
+    const double *times, double *xs, long *reached);
+{output_decls}{section_decls}
 #endif
 """
 
@@ -147,11 +160,18 @@ int {pre}_return_map(const struct {pre}_params *p, const double *x_in, double *x
         out.append(
             f"int {pre}_check_params(const struct {pre}_params *p)\n{{\n" + "\n".join(checks) + "\n    return 0;\n}\n"
         )
-        out.append(f"static const int {pre}_direction[{P}_NG] = {{{', '.join(str(g.direction) for g in s.guards)}}};")
-        out.append(
-            f"static const int {pre}_terminal[{P}_NG] = {{{', '.join(str(int(g.terminal)) for g in s.guards)}}};"
-        )
-        out.append(f"static const int {pre}_returns[{P}_NG] = {{{', '.join(str(int(g.returns)) for g in s.guards)}}};")
+        if s.guards:
+            out.append(
+                f"static const int {pre}_direction[{P}_NG] = {{{', '.join(str(g.direction) for g in s.guards)}}};"
+            )
+            out.append(
+                f"static const int {pre}_terminal[{P}_NG] = {{{', '.join(str(int(g.terminal)) for g in s.guards)}}};"
+            )
+            out.append(
+                f"static const int {pre}_returns[{P}_NG] = {{{', '.join(str(int(g.returns)) for g in s.guards)}}};"
+            )
+        else:  # a pure flow: never indexed, but C99 has no zero-length arrays
+            out += [f"static const int {pre}_{a}[1] = {{0}};" for a in ("direction", "terminal", "returns")]
         out.append("")
         out.append(self.sig("void", "rhs_impl", ", const double *x, double *dx", static=True) + "\n{")
         out += self.body(list(s.rhs), [f"dx[{i}]" for i in range(s.nx)])
@@ -178,15 +198,21 @@ int {pre}_return_map(const struct {pre}_params *p, const double *x_in, double *x
         for kind, ret in (("guard", "double"), ("guard_rate", "double"), ("armed", "int")):
             cases = "\n".join(f"    case {k}: return {pre}_{kind}_{g.name}(p, x);" for k, g in enumerate(s.guards))
             fallback = "NAN" if ret == "double" else "0"
+            unused = "" if s.guards else "    (void)p;\n    (void)x;\n"
             out.append(
                 self.sig(ret, f"{kind}_impl", ", int k, const double *x", static=True)
-                + f"\n{{\n    switch (k) {{\n{cases}\n    default: return {fallback};\n    }}\n}}\n"
+                + f"\n{{\n{unused}    switch (k) {{\n{cases}\n    default: return {fallback};\n    }}\n}}\n"
             )
         cases = "\n".join(f"    case {k}: {pre}_reset_{g.name}(p, x, x_plus); return;" for k, g in enumerate(s.guards))
+        unused = "" if s.guards else "    (void)p;\n    (void)x;\n    (void)x_plus;\n"
         out.append(
             self.sig("void", "reset_impl", ", int k, const double *x, double *x_plus", static=True)
-            + f"\n{{\n    switch (k) {{\n{cases}\n    default: return;\n    }}\n}}\n"
+            + f"\n{{\n{unused}    switch (k) {{\n{cases}\n    default: return;\n    }}\n}}\n"
         )
+        if s.outputs:
+            out.append(self.sig("void", "outputs", ", const double *x, double *out") + "\n{")
+            out += self.body([o.expr for o in s.outputs], [f"out[{i}]" for i in range(len(s.outputs))])
+            out.append("}\n")
         out.append(
             self.sig("void", "rhs", ", const double *x, double *dx") + f"\n{{\n    {pre}_rhs_impl(p, x, dx);\n}}\n"
         )
@@ -195,6 +221,7 @@ int {pre}_return_map(const struct {pre}_params *p, const double *x_in, double *x
             .replace("@PREFIXU@", P)
             .replace("@PREFIX@", pre)
             .replace("@NX@", str(s.nx))
+            .replace("@NGA@", str(max(len(s.guards), 1)))  # C99 has no zero-length arrays
             .replace("@NG@", str(len(s.guards)))
         )
         if s.section is not None:

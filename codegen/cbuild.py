@@ -86,9 +86,10 @@ class CLibrary:
     Methods take numpy arrays (``x`` of shape (nx,), ``p`` of shape (np,)) and return numpy arrays.
     """
 
-    def __init__(self, path: Path, prefix: str, nx: int, nparams: int, guards: list[str], ns: int):
+    def __init__(self, path: Path, prefix: str, nx: int, nparams: int, guards: list[str], ns: int, n_outputs: int = 0):
         self.lib = ctypes.CDLL(str(path))
         self.prefix, self.nx, self.np, self.guards, self.ns = prefix, nx, nparams, guards, ns
+        self.n_outputs = n_outputs
         dptr = ctypes.POINTER(ctypes.c_double)
 
         class Options(ctypes.Structure):
@@ -118,6 +119,12 @@ class CLibrary:
             ("status_message", [ctypes.c_int], ctypes.c_char_p),
             *[(f"guard_{g}", [dptr, dptr], ctypes.c_double) for g in guards],
             *[(f"reset_{g}", [dptr, dptr, dptr], None) for g in guards],
+            (
+                "trajectory",
+                [dptr, ctypes.POINTER(Options), dptr, ctypes.c_long, dptr, dptr, ctypes.POINTER(ctypes.c_long)],
+                ctypes.c_int,
+            ),
+            *([("outputs", [dptr, dptr, dptr], None)] if hasattr(L, f"{prefix}_outputs") else []),
             *(
                 [
                     ("section_map", [dptr, ctypes.POINTER(Options), dptr, dptr, ctypes.POINTER(Event)], ctypes.c_int),
@@ -184,6 +191,28 @@ class CLibrary:
 
     def section_map(self, s, p, **opts):
         return self._mapcall("section_map", s, p, self.ns, self.ns, **opts)
+
+    def trajectory(self, x0, p, times, **opts):
+        """(xs, reached, status) like the numpy module's ``trajectory`` (one initial state)."""
+        x0, xp = self._d(x0, self.nx)
+        p, pp = self._d(p, self.np)
+        times, tp = self._d(times)
+        xs = np.empty((times.size, self.nx))
+        reached = ctypes.c_long(0)
+        opt = self.options(**opts)
+        status = getattr(self.lib, f"{self.prefix}_trajectory")(
+            pp, ctypes.byref(opt), xp, times.size, tp, xs.ctypes.data_as(self._dptr), ctypes.byref(reached)
+        )
+        return xs, reached.value, status
+
+    def outputs(self, x, p) -> np.ndarray:
+        """The model's declared outputs of the state ``x`` (contact point, energy, ...)."""
+        f = getattr(self.lib, f"{self.prefix}_outputs")
+        x, xp = self._d(x, self.nx)
+        p, pp = self._d(p, self.np)
+        out = np.empty(self.n_outputs)
+        f(pp, xp, out.ctypes.data_as(self._dptr))
+        return out
 
     def status_message(self, status: int) -> str:
         return getattr(self.lib, f"{self.prefix}_status_message")(status).decode()

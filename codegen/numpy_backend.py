@@ -134,6 +134,16 @@ class _Emitter:
                     (nx, nx),
                 )
             )
+        if s.outputs:
+            parts.append(f"OUTPUTS = {tuple(o.name for o in s.outputs)!r}")
+            parts.append(
+                self.function(
+                    "outputs",
+                    "Outputs, shape (..., len(OUTPUTS)): " + "; ".join(f"{o.name}: {o.doc}" for o in s.outputs),
+                    [o.expr for o in s.outputs],
+                    (len(s.outputs),),
+                )
+            )
         names = [g.name for g in s.guards]
         parts.append(f"GUARD_FUNCTIONS = ({''.join(f'guard_{n}, ' for n in names)})")
         parts.append(f"GUARD_GRADIENTS = ({''.join(f'guard_{n}_grad, ' for n in names)})")

@@ -20,7 +20,7 @@ import sympy as sp
 
 from pdtk.derivations.params import ParamSet
 
-__all__ = ["Guard", "Section", "HybridSystem", "Guess", "Model"]
+__all__ = ["Guard", "Section", "Output", "HybridSystem", "Guess", "Model"]
 
 
 @dataclass(frozen=True)
@@ -63,6 +63,16 @@ class Section:
 
 
 @dataclass(frozen=True)
+class Output:
+    """A named expression of the state the simulators also evaluate (a contact point on the
+    ground, the energy, a first integral): for plotting and for monitoring conservation."""
+
+    name: str
+    expr: sp.Expr
+    doc: str = ""
+
+
+@dataclass(frozen=True)
 class HybridSystem:
     """Flow, guards/resets and section of one model, as sympy expressions."""
 
@@ -76,6 +86,7 @@ class HybridSystem:
     eom: object | None = None  # the EquationsOfMotion it came from (mass matrix, forcing)
     state_doc: tuple[str, ...] = ()
     notes: tuple[str, ...] = ()
+    outputs: tuple[Output, ...] = ()  # a pure flow (no impacts) has guards=() and may still have outputs
 
     @property
     def nx(self) -> int:
@@ -111,6 +122,7 @@ class HybridSystem:
                 exprs.append((f"armed {g.name}", sp.Matrix([g.armed])))
         if self.section is not None:
             exprs.append(("to_section", self.section.to_section))
+        exprs += [(f"output {o.name}", sp.Matrix([o.expr])) for o in self.outputs]
         for where, e in exprs:
             extra = e.free_symbols - allowed
             if extra:

@@ -13,6 +13,8 @@ _MODULES = {
     "rimless_wheel_2d": "pdtk.derivations.rimless_wheel_2d",
     "walker_2d": "pdtk.derivations.walker_2d",
     "simplest_walker": "pdtk.derivations.walker_2d:SIMPLEST_WALKER",
+    "rolling_disk": "pdtk.derivations.rolling_disk",
+    "oblique_disk": "pdtk.derivations.oblique_disk",
 }
 
 

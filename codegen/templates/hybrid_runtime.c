@@ -177,7 +177,7 @@ static double @PREFIX@_locate(const struct @PREFIX@_params *p, int k, const doub
 int @PREFIX@_flow(const struct @PREFIX@_params *p, const struct @PREFIX@_options *opt, const double *x0,
                   double *x_event, struct @PREFIX@_event *ev)
 {
-    double t = 0.0, h, y[@NX@], k1[@NX@], y5[@NX@], k7[@NX@], err[@NX@], g0[@NG@], g1[@NG@];
+    double t = 0.0, h, y[@NX@], k1[@NX@], y5[@NX@], k7[@NX@], err[@NX@], g0[@NGA@], g1[@NGA@];
     double hmin;
     long steps = 0;
     int i, k, rejected = 0;
@@ -266,7 +266,7 @@ int @PREFIX@_flow(const struct @PREFIX@_params *p, const struct @PREFIX@_options
         if (accept && rejected && fac > 1.0) fac = 1.0;
         rejected = !accept;
         h *= fac;
-        if (h < hmin) {
+        if (h < hmin && t < opt->t_max) { /* (at t_max the loop ends above, whatever h is) */
             for (i = 0; i < @NX@; ++i) x_event[i] = y[i];
             if (ev) { ev->t = t; ev->steps = steps; }
             return @PREFIXU@_STEP_UNDERFLOW;
@@ -297,4 +297,42 @@ int @PREFIX@_return_map(const struct @PREFIX@_params *p, const double *x_in, dou
     struct @PREFIX@_options opt;
     @PREFIX@_default_options(&opt);
     return @PREFIX@_return_map_opt(p, &opt, x_in, x_out, 0);
+}
+
+/* The state at each of n non-decreasing times (times[0] >= 0) on the flow from x0 at t = 0, as the
+ * rows of xs (n x NX): integrated from one time to the next. Non-terminal events reset and go on;
+ * a terminal event ends the trajectory early (its rows stay NAN). *reached counts the rows filled. */
+int @PREFIX@_trajectory(const struct @PREFIX@_params *p, const struct @PREFIX@_options *opt, const double *x0,
+                        long n, const double *times, double *xs, long *reached)
+{
+    struct @PREFIX@_options seg = *opt;
+    struct @PREFIX@_event ev;
+    double y[@NX@], t = 0.0;
+    long k;
+    int i, status;
+    if (reached) *reached = 0;
+    for (k = 0; k < n * @NX@; ++k) xs[k] = NAN;
+    if (@PREFIX@_check_params(p) != 0) return @PREFIXU@_ERR_PARAMS;
+    if (!@PREFIX@_all_finite(x0) || n < 0) return @PREFIXU@_BAD_INPUT;
+    for (i = 0; i < @NX@; ++i) y[i] = x0[i];
+    for (k = 0; k < n; ++k) {
+        double dt = times[k] - t, *row = xs + k * @NX@;
+        if (!isfinite(times[k]) || !(dt >= 0.0)) return @PREFIXU@_BAD_INPUT;
+        if (dt > 0.0) {
+            seg.t_max = dt;
+            status = @PREFIX@_flow(p, &seg, y, row, &ev);
+            if (status == @PREFIXU@_OK) { /* a terminal event before times[k] */
+                for (i = 0; i < @NX@; ++i) row[i] = NAN;
+                return @PREFIXU@_OK;
+            }
+            if (status != @PREFIXU@_NO_EVENT) return status;
+            if (ev.t < dt) return @PREFIXU@_NO_EVENT; /* the step budget ran out */
+        }
+        for (i = 0; i < @NX@; ++i) {
+            if (dt > 0.0) y[i] = row[i]; else row[i] = y[i];
+        }
+        t = times[k];
+        if (reached) *reached = k + 1;
+    }
+    return @PREFIXU@_OK;
 }

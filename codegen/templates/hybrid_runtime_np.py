@@ -41,6 +41,8 @@ def _rk_step(y, k1, h, p):
 
 
 def _guards(y, p):
+    if not GUARD_FUNCTIONS:  # a pure flow
+        return numpy.zeros(y.shape[:-1] + (0,))
     return numpy.stack([numpy.broadcast_to(g(y, p), y.shape[:-1]) for g in GUARD_FUNCTIONS], axis=-1)
 
 
@@ -146,7 +148,7 @@ def _run(y, p, rtol, atol, t_max, max_steps, h_init, on_terminal=None):
         with numpy.errstate(all="ignore"):
             h = _initial_step(ya, k1, pa, rtol, atol)
     directions = numpy.asarray(DIRECTIONS, dtype=float)
-    terminal = numpy.asarray(TERMINAL, dtype=bool)
+    terminal = numpy.asarray((*TERMINAL, False), dtype=bool)  # index -1 (no event) reads the sentinel
 
     def finish(mask, code, x_fin, t_fin, g_fin):
         nonlocal act, ya, pa, ta, k1, g0, steps, rejected, h
@@ -273,7 +275,7 @@ def _run(y, p, rtol, atol, t_max, max_steps, h_init, on_terminal=None):
         fac = numpy.where(~accept | rejected, numpy.minimum(fac, 1.0), fac)
         h = numpy.where(upd, h * fac, h)
         rejected = numpy.where(upd, ~accept, rejected)
-        under = h < hmin
+        under = (h < hmin) & (ta < t_max)  # at t_max the element ends above, whatever h is
         if under.any():
             finish(under, STEP_UNDERFLOW, ya[under], ta[under], -1)
     return out, t, guard, status
@@ -321,7 +323,7 @@ def orbit(s0, p, max_maps=100, tol=1e-10, settle=2, rtol=1e-10, atol=1e-12, t_ma
     quiet = numpy.zeros(x.shape[0], dtype=int)  # consecutive small steps
     converged = numpy.zeros(x.shape[0], dtype=bool)
 
-    returns = numpy.asarray(RETURNS, dtype=bool)
+    returns = numpy.asarray((*RETURNS, True), dtype=bool)
 
     def on_terminal(rows, y_ev, guards, p_rows):
         x_plus = _apply_resets(y_ev, guards, p_rows)
@@ -349,7 +351,7 @@ def return_map(x, p, rtol=1e-10, atol=1e-12, t_max=1000.0, max_steps=1000000, h_
     Returns ``(x_next, t, guard, status)``; where ``status != 0`` the state is the last one reached.
     """
     xe, t, guard, status = flow(x, p, rtol, atol, t_max, max_steps, h_init)
-    returns = numpy.asarray(RETURNS, dtype=bool)
+    returns = numpy.asarray((*RETURNS, True), dtype=bool)
     if numpy.ndim(status) == 0:
         if status == OK and not returns[guard]:
             status = NO_RETURN
@@ -376,3 +378,40 @@ def section_map(s, p, rtol=1e-10, atol=1e-12, t_max=1000.0, max_steps=1000000, h
     x = from_section(s, numpy.asarray(p, dtype=float))
     xn, t, guard, status = return_map(x, p, rtol, atol, t_max, max_steps, h_init)
     return to_section(xn, numpy.asarray(p, dtype=float)), t, guard, status
+
+
+def trajectory(x0, p, times, rtol=1e-10, atol=1e-12, max_steps=1000000, h_init=0.0):
+    """The state at each of the non-decreasing ``times`` (from ``x0`` at t = 0), integrated from one
+    time to the next. Non-terminal events reset and go on; a terminal event ends an element early.
+
+    Returns ``(xs, reached, status)``: xs of shape (..., len(times), nx) (NaN where not reached),
+    the number of times reached and a status code per element (``OK`` also when a terminal event
+    ended it early).
+    """
+    times = numpy.asarray(times, dtype=float)
+    if times.ndim != 1 or not numpy.all(numpy.isfinite(times)) or numpy.any(numpy.diff(times) < 0) or (
+            times.size and times[0] < 0):
+        raise ValueError("times must be finite, non-decreasing and >= 0")
+    y, p, single = _batch(x0, p, NX)
+    xs = numpy.full((y.shape[0], times.size, NX), numpy.nan)
+    reached = numpy.zeros(y.shape[0], dtype=int)
+    status = numpy.full(y.shape[0], OK, dtype=int)
+    act = numpy.arange(y.shape[0])
+    t = 0.0
+    for k, tk in enumerate(times):
+        dt = tk - t
+        if dt > 0 and act.size:
+            out, t_end, _, st = _run(y[act], p[act], rtol, atol, dt, max_steps, h_init)
+            ok = (st == NO_EVENT) & (t_end >= dt)
+            failed = ~ok & (st != OK)  # OK here means a terminal event ended the element early
+            status[act[failed]] = st[failed]
+            y[act[ok]] = out[ok]
+            act = act[ok]
+        elif not act.size:
+            break
+        xs[act, k] = y[act]
+        reached[act] = k + 1
+        t = tk
+    if single:
+        return xs[0], int(reached[0]), int(status[0])
+    return xs, reached, status

@@ -427,7 +427,7 @@ int rimless_wheel_2d_flow(const struct rimless_wheel_2d_params *p, const struct 
         if (accept && rejected && fac > 1.0) fac = 1.0;
         rejected = !accept;
         h *= fac;
-        if (h < hmin) {
+        if (h < hmin && t < opt->t_max) { /* (at t_max the loop ends above, whatever h is) */
             for (i = 0; i < 2; ++i) x_event[i] = y[i];
             if (ev) { ev->t = t; ev->steps = steps; }
             return RIMLESS_WHEEL_2D_STEP_UNDERFLOW;
@@ -458,6 +458,44 @@ int rimless_wheel_2d_return_map(const struct rimless_wheel_2d_params *p, const d
     struct rimless_wheel_2d_options opt;
     rimless_wheel_2d_default_options(&opt);
     return rimless_wheel_2d_return_map_opt(p, &opt, x_in, x_out, 0);
+}
+
+/* The state at each of n non-decreasing times (times[0] >= 0) on the flow from x0 at t = 0, as the
+ * rows of xs (n x NX): integrated from one time to the next. Non-terminal events reset and go on;
+ * a terminal event ends the trajectory early (its rows stay NAN). *reached counts the rows filled. */
+int rimless_wheel_2d_trajectory(const struct rimless_wheel_2d_params *p, const struct rimless_wheel_2d_options *opt, const double *x0,
+                        long n, const double *times, double *xs, long *reached)
+{
+    struct rimless_wheel_2d_options seg = *opt;
+    struct rimless_wheel_2d_event ev;
+    double y[2], t = 0.0;
+    long k;
+    int i, status;
+    if (reached) *reached = 0;
+    for (k = 0; k < n * 2; ++k) xs[k] = NAN;
+    if (rimless_wheel_2d_check_params(p) != 0) return RIMLESS_WHEEL_2D_ERR_PARAMS;
+    if (!rimless_wheel_2d_all_finite(x0) || n < 0) return RIMLESS_WHEEL_2D_BAD_INPUT;
+    for (i = 0; i < 2; ++i) y[i] = x0[i];
+    for (k = 0; k < n; ++k) {
+        double dt = times[k] - t, *row = xs + k * 2;
+        if (!isfinite(times[k]) || !(dt >= 0.0)) return RIMLESS_WHEEL_2D_BAD_INPUT;
+        if (dt > 0.0) {
+            seg.t_max = dt;
+            status = rimless_wheel_2d_flow(p, &seg, y, row, &ev);
+            if (status == RIMLESS_WHEEL_2D_OK) { /* a terminal event before times[k] */
+                for (i = 0; i < 2; ++i) row[i] = NAN;
+                return RIMLESS_WHEEL_2D_OK;
+            }
+            if (status != RIMLESS_WHEEL_2D_NO_EVENT) return status;
+            if (ev.t < dt) return RIMLESS_WHEEL_2D_NO_EVENT; /* the step budget ran out */
+        }
+        for (i = 0; i < 2; ++i) {
+            if (dt > 0.0) y[i] = row[i]; else row[i] = y[i];
+        }
+        t = times[k];
+        if (reached) *reached = k + 1;
+    }
+    return RIMLESS_WHEEL_2D_OK;
 }
 
 void rimless_wheel_2d_to_section(const struct rimless_wheel_2d_params *p, const double *x, double *s)

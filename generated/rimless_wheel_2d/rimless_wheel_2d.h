@@ -73,6 +73,9 @@ int rimless_wheel_2d_flow(const struct rimless_wheel_2d_params *p, const struct 
 int rimless_wheel_2d_return_map_opt(const struct rimless_wheel_2d_params *p, const struct rimless_wheel_2d_options *opt, const double *x_in,
     double *x_out, struct rimless_wheel_2d_event *ev);
 int rimless_wheel_2d_return_map(const struct rimless_wheel_2d_params *p, const double *x_in, double *x_out);
+/* The state at n non-decreasing times (rows of xs, n x RIMLESS_WHEEL_2D_NX); a terminal event ends it early. */
+int rimless_wheel_2d_trajectory(const struct rimless_wheel_2d_params *p, const struct rimless_wheel_2d_options *opt, const double *x0, long n,
+    const double *times, double *xs, long *reached);
 
 /* Poincare-section chart and the return map in section coordinates. */
 void rimless_wheel_2d_to_section(const struct rimless_wheel_2d_params *p, const double *x, double *s);

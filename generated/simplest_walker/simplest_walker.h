@@ -71,6 +71,9 @@ int simplest_walker_flow(const struct simplest_walker_params *p, const struct si
 int simplest_walker_return_map_opt(const struct simplest_walker_params *p, const struct simplest_walker_options *opt, const double *x_in,
     double *x_out, struct simplest_walker_event *ev);
 int simplest_walker_return_map(const struct simplest_walker_params *p, const double *x_in, double *x_out);
+/* The state at n non-decreasing times (rows of xs, n x SIMPLEST_WALKER_NX); a terminal event ends it early. */
+int simplest_walker_trajectory(const struct simplest_walker_params *p, const struct simplest_walker_options *opt, const double *x0, long n,
+    const double *times, double *xs, long *reached);
 
 /* Poincare-section chart and the return map in section coordinates. */
 void simplest_walker_to_section(const struct simplest_walker_params *p, const double *x, double *s);

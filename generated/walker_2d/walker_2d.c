@@ -489,7 +489,7 @@ int walker_2d_flow(const struct walker_2d_params *p, const struct walker_2d_opti
         if (accept && rejected && fac > 1.0) fac = 1.0;
         rejected = !accept;
         h *= fac;
-        if (h < hmin) {
+        if (h < hmin && t < opt->t_max) { /* (at t_max the loop ends above, whatever h is) */
             for (i = 0; i < 4; ++i) x_event[i] = y[i];
             if (ev) { ev->t = t; ev->steps = steps; }
             return WALKER_2D_STEP_UNDERFLOW;
@@ -520,6 +520,44 @@ int walker_2d_return_map(const struct walker_2d_params *p, const double *x_in, d
     struct walker_2d_options opt;
     walker_2d_default_options(&opt);
     return walker_2d_return_map_opt(p, &opt, x_in, x_out, 0);
+}
+
+/* The state at each of n non-decreasing times (times[0] >= 0) on the flow from x0 at t = 0, as the
+ * rows of xs (n x NX): integrated from one time to the next. Non-terminal events reset and go on;
+ * a terminal event ends the trajectory early (its rows stay NAN). *reached counts the rows filled. */
+int walker_2d_trajectory(const struct walker_2d_params *p, const struct walker_2d_options *opt, const double *x0,
+                        long n, const double *times, double *xs, long *reached)
+{
+    struct walker_2d_options seg = *opt;
+    struct walker_2d_event ev;
+    double y[4], t = 0.0;
+    long k;
+    int i, status;
+    if (reached) *reached = 0;
+    for (k = 0; k < n * 4; ++k) xs[k] = NAN;
+    if (walker_2d_check_params(p) != 0) return WALKER_2D_ERR_PARAMS;
+    if (!walker_2d_all_finite(x0) || n < 0) return WALKER_2D_BAD_INPUT;
+    for (i = 0; i < 4; ++i) y[i] = x0[i];
+    for (k = 0; k < n; ++k) {
+        double dt = times[k] - t, *row = xs + k * 4;
+        if (!isfinite(times[k]) || !(dt >= 0.0)) return WALKER_2D_BAD_INPUT;
+        if (dt > 0.0) {
+            seg.t_max = dt;
+            status = walker_2d_flow(p, &seg, y, row, &ev);
+            if (status == WALKER_2D_OK) { /* a terminal event before times[k] */
+                for (i = 0; i < 4; ++i) row[i] = NAN;
+                return WALKER_2D_OK;
+            }
+            if (status != WALKER_2D_NO_EVENT) return status;
+            if (ev.t < dt) return WALKER_2D_NO_EVENT; /* the step budget ran out */
+        }
+        for (i = 0; i < 4; ++i) {
+            if (dt > 0.0) y[i] = row[i]; else row[i] = y[i];
+        }
+        t = times[k];
+        if (reached) *reached = k + 1;
+    }
+    return WALKER_2D_OK;
 }
 
 void walker_2d_to_section(const struct walker_2d_params *p, const double *x, double *s)

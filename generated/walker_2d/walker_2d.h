@@ -77,6 +77,9 @@ int walker_2d_flow(const struct walker_2d_params *p, const struct walker_2d_opti
 int walker_2d_return_map_opt(const struct walker_2d_params *p, const struct walker_2d_options *opt, const double *x_in,
     double *x_out, struct walker_2d_event *ev);
 int walker_2d_return_map(const struct walker_2d_params *p, const double *x_in, double *x_out);
+/* The state at n non-decreasing times (rows of xs, n x WALKER_2D_NX); a terminal event ends it early. */
+int walker_2d_trajectory(const struct walker_2d_params *p, const struct walker_2d_options *opt, const double *x0, long n,
+    const double *times, double *xs, long *reached);
 
 /* Poincare-section chart and the return map in section coordinates. */
 void walker_2d_to_section(const struct walker_2d_params *p, const double *x, double *s);
