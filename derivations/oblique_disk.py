@@ -161,14 +161,26 @@ class ClosedForms(rd.ClosedForms):
             tdd + s * pdd + (1 + p2) * c * phi_dot * psi_dot,
         ]
 
-    def seed_residuals(self) -> list[sp.Expr]:
-        """Each printed equation evaluated on the derived accelerations: zero where it is right."""
-        rhs = dict(zip(self.system.state, self.system.rhs))
-        sol = dict(zip(ACCEL, (rhs[phi_dot], rhs[psi_dot], rhs[theta_dot])))
-        return [sp.simplify(sp.trigsimp(sp.cancel(sp.expand(e.subs(sol))))) for e in self.seed_equations()]
+    seed_labels = ("eq. 3.13", "eq. 3.14", "eq. 3.15")
+
+    def seed_comparison(self) -> dict[str, sp.Expr]:
+        """Each printed equation on the derived motion: zero where the seed is right."""
+        return dict(zip(self.seed_labels, rd.residuals(self.system, self.seed_equations())))
+
+    def corrected_3_14(self) -> sp.Expr:
+        """The heading equation in the seed's form (3.14): the combination of the derived equations
+        without theta'' and without gravity (E_1 - sin psi E_3), scaled so that its psi' theta' term
+        is the seed's 4(1 - rho^2) cos psi psi' theta'."""
+        mass, forcing = self.system.eom.mass_matrix, self.system.eom.forcing
+        eqs = [sum(mass[i, j] * ACCEL[j] for j in range(3)) - forcing[i] for i in range(3)]
+        combo = sp.expand(eqs[0] - sp.sin(psi) * eqs[2])
+        scale = sp.cancel(4 * (1 - 1 / (J2 + 1)) * sp.cos(psi) / combo.coeff(psi_dot).coeff(theta_dot))
+        return sp.expand(sp.trigsimp(sp.expand(scale * combo)))
 
     def summary(self) -> dict[str, sp.Expr]:
         out = {k: v for k, v in super().summary().items() if "seed (3.2)" not in k}
+        out["seed (3.13)-(3.15) on the derived motion (0: right)"] = sp.Matrix(list(self.seed_comparison().values()))
+        out["(3.14) derived in the seed's form"] = self.thin(self.corrected_3_14())
         out.update(
             {
                 "P psi'' + Q psi' + R psi = S (eq. 3.20), normalised P = 1": sp.Matrix(
@@ -177,7 +189,6 @@ class ClosedForms(rd.ClosedForms):
                 "same in rho^2 (eqs 3.21-3.22)": sp.Matrix([self.thin(v) for v in (self.Q, self.R, self.S)]),
                 "psi_ss = S/R (eq. 3.28)": self.thin(self.psi_ss),
                 "massless disk 2J -> 0 (eq. 3.24): P, Q, R, S": sp.Matrix(list(self.massless_disk.values())),
-                "seed (3.13)-(3.15) evaluated on the derived accelerations": sp.Matrix(self.seed_residuals()),
             }
         )
         return out

@@ -19,6 +19,7 @@ the steady circular motions and the centre of the wobble (3.10)-(3.12), (3.25)-(
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 
 import mpmath
@@ -290,8 +291,12 @@ class ClosedForms:
         ]
 
     def seed_comparison(self) -> dict[str, sp.Expr]:
-        """Derived minus seed accelerations (thin disk), each simplified: zero where the seed is right."""
-        return compare_accelerations(self.system, self.seed_equations(), {diametral: axial / 2})
+        """Each printed equation on the derived motion (thin disk): zero where the seed is right."""
+        eqs = [e.subs(diametral, axial / 2) for e in self.seed_equations()]
+        system = dataclasses.replace(self.system, eom=self.system.eom.subs({diametral: axial / 2}))
+        return dict(zip(self.seed_labels, residuals(system, eqs)))
+
+    seed_labels = ("eq. 3.2", "eq. 3.3", "eq. 3.4")
 
     def summary(self) -> dict[str, sp.Expr]:
         return {
@@ -337,14 +342,29 @@ def _linear_root(expr: sp.Expr, var: sp.Symbol) -> sp.Expr:
 ACCEL = sp.symbols("phi_ddot psi_ddot theta_ddot", real=True)
 
 
-def compare_accelerations(system: HybridSystem, seed_eqs, substitution) -> dict[str, sp.Expr]:
-    """Solve ``seed_eqs`` (linear in ACCEL) and subtract from the derived accelerations."""
-    sol = sp.solve(seed_eqs, ACCEL, dict=True)[0]
-    rhs = dict(zip(system.state, system.rhs))
-    out = {}
-    for name, v, a in zip(("phi''", "psi''", "theta''"), (phi_dot, psi_dot, theta_dot), ACCEL):
-        diff = (rhs[v] - sol[a]).subs(substitution)
-        out[name] = sp.simplify(sp.trigsimp(sp.cancel(sp.expand(diff))))
+def trig_reduce(expr: sp.Expr) -> sp.Expr:
+    """``expr`` (rational in sin psi, cos psi) as numerator mod sin^2 + cos^2 - 1 over its
+    denominator: zero iff ``expr`` vanishes identically. Polynomial algebra, fast where
+    ``simplify`` is not."""
+    s, c = sp.symbols("S_psi C_psi")
+    rep = {sp.tan(psi): s / c, sp.sin(2 * psi): 2 * s * c, sp.cos(2 * psi): c**2 - s**2, sp.sin(psi): s, sp.cos(psi): c}
+    num, den = sp.fraction(sp.together(sp.expand(sp.sympify(expr).xreplace(rep))))
+    rem = sp.rem(sp.Poly(sp.expand(num), c), sp.Poly(c**2 + s**2 - 1, c)).as_expr()
+    back = {s: sp.sin(psi), c: sp.cos(psi)}
+    return sp.factor(rem.xreplace(back)) / sp.factor(den.xreplace(back)) if rem != 0 else sp.S.Zero
+
+
+def residuals(system: HybridSystem, equations) -> list[sp.Expr]:
+    """Each equation (linear in ACCEL) on the derived motion: ``f + s^T M^-1 F`` times det M,
+    reduced by :func:`trig_reduce`; zero where the equation follows from the derived ones."""
+    mass, forcing = system.eom.mass_matrix, system.eom.forcing
+    det, adj = sp.expand(mass.det()), mass.adjugate()
+    out = []
+    for e in equations:
+        e = sp.expand(e)
+        coef = sp.Matrix([e.coeff(a) for a in ACCEL])
+        rest = e - sum(k * a for k, a in zip(coef, ACCEL))
+        out.append(trig_reduce(rest * det + (coef.T * adj * forcing)[0]))
     return out
 
 

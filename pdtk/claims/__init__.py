@@ -199,7 +199,11 @@ def evaluate(claim: Claim) -> ClaimResult:
     return ClaimResult(claim, status if ok else FAIL, a, n, err, seed_err, dt, "; ".join(msgs), extras)
 
 
-_CLAIM_MODULES = {"rimless_wheel_2d": "pdtk.claims.rimless_wheel_2d"}
+_CLAIM_MODULES = {
+    "rimless_wheel_2d": "pdtk.claims.rimless_wheel_2d",
+    "rolling_disk": "pdtk.claims.rolling_disk",
+    "oblique_disk": "pdtk.claims.oblique_disk",
+}
 
 
 def claim_models() -> list[str]:

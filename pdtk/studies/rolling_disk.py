@@ -58,7 +58,9 @@ def simulate_scipy(model: str, p, x0, times, rtol: float = 1e-12, atol: float = 
     """The same flow with scipy DOP853 on the numpy right-hand side (an independent integrator)."""
     mod = np_module(model)
     p = np.asarray(p, float)
-    sol = solve_ivp(lambda t, y: mod.rhs(y, p), (0.0, float(times[-1])), x0, "DOP853", t_eval=times, rtol=rtol, atol=atol)
+    sol = solve_ivp(
+        lambda t, y: mod.rhs(y, p), (0.0, float(times[-1])), x0, "DOP853", t_eval=times, rtol=rtol, atol=atol
+    )
     if not sol.success:
         raise RuntimeError(sol.message)
     return sol.y.T
@@ -132,17 +134,17 @@ def critical_speed2_linear(model: str, p, lo: float = 1e-3, hi: float = 100.0) -
 
 # -- stability boundaries by simulation -------------------------------------------------------------
 def outcome(model: str, p, speed: float, kick: float = 1e-4, t_end: float = 80.0) -> str:
-    """'grows', 'decays' or 'neutral': the bank after a bank-rate kick (no shift of the centre)."""
+    """'grows', 'decays' or 'neutral': the bank after a bank-rate kick (which does not shift the
+    centre). Unstable upright rolling of this conservative system does not simply fall: the bank
+    makes large excursions (0.1-0.8 rad) and comes back, so 'grows' means |psi| leaves 100 kick."""
     t = np.linspace(0.0, t_end, 4001)
     xs = simulate(model, p, upright(speed, bank_rate=kick), t, rtol=1e-10, atol=1e-13)
-    psi = xs[:, PSI] - xs[-1, PSI] if np.all(np.isfinite(xs)) else np.full(t.size, np.inf)
-    if not np.all(np.isfinite(xs)) or np.max(np.abs(xs[:, PSI])) > 0.3:
+    psi = xs[:, PSI]
+    if np.max(np.abs(psi)) > 100 * kick:
         return "grows"
     n = t.size // 8
-    early, late = np.max(np.abs(psi[:n])), np.max(np.abs(psi[-n:]))
-    if late > 3 * early:
-        return "grows"
-    return "decays" if late < 0.05 * early else "neutral"
+    early, late = np.max(np.abs(psi[:n] - psi[-1])), np.max(np.abs(psi[-n:] - psi[-1]))
+    return "decays" if late < 0.5 * early else "neutral"  # neutral keeps late ~ early
 
 
 # -- first integrals of rolling ---------------------------------------------------------------------
