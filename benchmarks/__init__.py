@@ -12,6 +12,9 @@ BENCHMARKS = {
     "numpy_batch_vs_python_loop": "pdtk.benchmarks.rimless_wheel_2d:numpy_batch_vs_python_loop",
     "basin_grid_1e6": "pdtk.benchmarks.rimless_wheel_2d:basin_grid_1e6",
     "regenerate_time": "pdtk.benchmarks.rimless_wheel_2d:regenerate_time",
+    "disk_derive_both": "pdtk.benchmarks.rolling_disk:derive_both",
+    "disk_c_fig_3_4_vs_pydy": "pdtk.benchmarks.rolling_disk:c_fig_3_4_vs_pydy",
+    "disk_numpy_batch_vs_pydy": "pdtk.benchmarks.rolling_disk:numpy_batch_vs_pydy",
 }
 
 

@@ -131,12 +131,17 @@ def _setup(system: NonholonomicSystem):
     return t, q_t, kd, kin, u_ind, u_dep, cons, a_mat, plain
 
 
-def equations_of_motion(system: NonholonomicSystem, dimensional: bool = False) -> NonholonomicEquations:
-    """Kane's equations projected on the admissible motions, reduced to the independent speeds."""
+def kanes_method(system: NonholonomicSystem):
+    """The ``KanesMethod`` of ``system`` after ``kanes_equations`` (dimensional symbols), with its
+    coordinate and speed functions: for peers that take sympy.physics.mechanics objects (PyDy)."""
     t, q_t, kd, kin, u_ind, u_dep, cons, a_mat, plain = _setup(system)
+    return _kane(kin, kd, u_ind, u_dep, cons), q_t, [*u_ind, *u_dep]
+
+
+def _kane(kin, kd, u_ind, u_dep, cons):
     km = me.KanesMethod(
         kin.frame,
-        q_ind=q_t,
+        q_ind=[qd.args[0] for qd in kd],
         u_ind=u_ind,
         u_dependent=u_dep,
         kd_eqs=[qd - r for qd, r in kd.items()],
@@ -144,6 +149,13 @@ def equations_of_motion(system: NonholonomicSystem, dimensional: bool = False) -
     )
     loads = [(b.masscenter, b.mass * kin.gravity) for b in kin.bodies.values()]
     km.kanes_equations(list(kin.bodies.values()), loads)
+    return km
+
+
+def equations_of_motion(system: NonholonomicSystem, dimensional: bool = False) -> NonholonomicEquations:
+    """Kane's equations projected on the admissible motions, reduced to the independent speeds."""
+    t, q_t, kd, kin, u_ind, u_dep, cons, a_mat, plain = _setup(system)
+    km = _kane(kin, kd, u_ind, u_dep, cons)
     n = len(u_ind)
     mass, forcing = km.mass_matrix, km.forcing
     dep = dict(zip(u_dep, a_mat * sp.Matrix(u_ind)))

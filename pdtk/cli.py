@@ -258,8 +258,9 @@ def cmd_bench(args) -> int:
         _emit_json(results)
     else:
         for r in results:
-            print(f"{r['name']}: {r['summary']}  [{'met' if r['target_met'] else 'NOT met'}: {r['target']}]")
-    return 0 if all(r["target_met"] for r in results) else 1
+            verdict = "SKIPPED" if r.get("skipped") else ("met" if r["target_met"] else "NOT met")
+            print(f"{r['name']}: {r['summary']}  [{verdict}: {r['target']}]")
+    return 0 if all(r["target_met"] or r.get("skipped") for r in results) else 1
 
 
 def build_parser() -> argparse.ArgumentParser:

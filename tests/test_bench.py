@@ -8,9 +8,20 @@ pytestmark = pytest.mark.bench
 
 
 @pytest.mark.parametrize(
-    "name", ["c_return_map_vs_scipy", "numpy_batch_vs_python_loop", "basin_grid_1e6", "regenerate_time"]
+    "name",
+    [
+        "c_return_map_vs_scipy",
+        "numpy_batch_vs_python_loop",
+        "basin_grid_1e6",
+        "regenerate_time",
+        "disk_derive_both",
+        "disk_c_fig_3_4_vs_pydy",
+        "disk_numpy_batch_vs_pydy",
+    ],
 )
 def test_benchmark_target(name):
     (result,) = run_benchmarks(only=name)
     print(result["summary"])
+    if result.get("skipped"):
+        pytest.skip(result["skipped"])
     assert result["target_met"], result["summary"]

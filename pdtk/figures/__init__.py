@@ -30,6 +30,10 @@ def _rw(name: str, title: str, function: str) -> Figure:
     return Figure(name, title, "pdtk.figures.rimless_wheel_2d", function)
 
 
+def _disk(name: str, title: str, function: str) -> Figure:
+    return Figure(name, title, "pdtk.figures.rolling_disk", function)
+
+
 FIGURES: dict[str, Figure] = {
     f.name: f
     for f in [
@@ -41,6 +45,9 @@ FIGURES: dict[str, Figure] = {
         ),
         _rw("fig2.26", "Energy balance: KE lost per collision vs PE gained per step (Coleman Fig. 2.26)", "fig_2_26"),
         _rw("fig2.31", "Average speed and acceleration at the limit cycle against n (Coleman Fig. 2.31)", "fig_2_31"),
+        _disk("fig3.4", "Uniform rolling disk after a bank disturbance (Coleman Fig. 3.4)", "fig_3_4"),
+        _disk("fig3.5", "Disk with oblique masses after a bank disturbance (Coleman Fig. 3.5)", "fig_3_5"),
+        _disk("figdisk.stability", "Critical speed against the inertias, disk and oblique masses", "stability_diagram"),
     ]
 }
 
