@@ -103,6 +103,8 @@ class ClosedForms(rd.ClosedForms):
 
     params = PARAMS
     rho2 = sp.Symbol("rho^2", positive=True)
+    criterion_place = "eq. 3.23"
+    seed_variable = "rho^2"
     dimensional = {J2: 2 * Jd / (m * r**2), A: Ixx / (m * r**2), B: Izz / (m * r**2), C: Ixz / (m * r**2)}
 
     def __init__(self, system: HybridSystem):
@@ -178,9 +180,13 @@ class ClosedForms(rd.ClosedForms):
         return sp.expand(sp.trigsimp(sp.expand(scale * combo)))
 
     def summary(self) -> dict[str, sp.Expr]:
-        out = {k: v for k, v in super().summary().items() if "seed (3.2)" not in k}
-        out["seed (3.13)-(3.15) on the derived motion (0: right)"] = sp.Matrix(list(self.seed_comparison().values()))
-        out["(3.14) derived in the seed's form"] = self.thin(self.corrected_3_14())
+        out = super().summary()
+        differs = sp.Symbol("differs")
+        key = "printed equations on the derived motion (0: right)"
+        out[key] = out[key].applyfunc(lambda e: 0 if e.is_zero else differs)
+        corrected = self.corrected_3_14()
+        out["(3.14) derived in the seed's form"] = self.thin(corrected)
+        out["(3.14) printed minus derived"] = self.thin(rd.trig_reduce(sp.expand(self.seed_equations()[1] - corrected)))
         out.update(
             {
                 "P psi'' + Q psi' + R psi = S (eq. 3.20), normalised P = 1": sp.Matrix(

@@ -298,19 +298,24 @@ class ClosedForms:
 
     seed_labels = ("eq. 3.2", "eq. 3.3", "eq. 3.4")
 
+    criterion_place = "eq. 3.12"
+    seed_variable = "thin disk, lambda^2"
+
     def summary(self) -> dict[str, sp.Expr]:
+        v, eq = self.seed_variable, self.criterion_place
         return {
             "reduced linear state": sp.Matrix(self.lin_state),
             "A = df/dx at upright rolling theta' = theta_dot0": self.A,
             f"characteristic polynomial / s^{self.zero_roots}": self.char_poly.as_expr(),
-            "wobble frequency^2 (eq. 3.27; thin disk)": self.thin(self.omega2),
-            "criterion theta_dot0^2 > (eq. 3.12)": self.critical_speed2,
-            "criterion, thin disk (eq. 3.12)": self.thin(self.critical_speed2),
+            "Routh-Hurwitz determinants (all > 0 <=> asymptotically stable)": sp.Matrix(self.hurwitz),
+            f"wobble frequency^2 (eq. 3.27; {v})": self.thin(self.omega2),
+            f"criterion theta_dot0^2 > ({eq})": self.critical_speed2,
+            f"criterion ({eq}; {v})": self.thin(self.critical_speed2),
             "criterion, dimensional (theta' in rad/s)": self.dimensional_critical_speed2,
-            "psi* (eq. 3.25; thin disk)": self.thin(self.psi_star),
-            "phi'* (eqs 3.10, 3.26; thin disk)": self.thin(self.phi_dot_star),
+            f"psi* (eq. 3.25; {v})": self.thin(self.psi_star),
+            f"phi'* (eqs 3.10, 3.26; {v})": self.thin(self.phi_dot_star),
             "steady circle theta'(psi, phi')": self.steady_theta_dot,
-            "seed (3.2)-(3.4) minus derived (thin disk)": sp.Matrix(list(self.seed_comparison().values())),
+            "printed equations on the derived motion (0: right)": sp.Matrix(list(self.seed_comparison().values())),
         }
 
     # -- numbers --------------------------------------------------------------------------------

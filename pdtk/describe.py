@@ -62,6 +62,11 @@ def describe(model: Model, latex: bool = False) -> dict:
         )
         lines.append(f"  {g.name}: g = {fmt(g.expr)}, direction {g.direction:+d}  ({g.doc})")
         lines += [f"      {s}+ = {fmt(e)}" for s, e in zip(system.state, g.reset)]
+    if not system.guards:
+        lines.append("  none (a pure flow)")
+    if system.outputs:
+        info["outputs"] = {o.name: fmt(o.expr) for o in system.outputs}
+        lines += ["", "outputs:"] + [f"  {o.name} = {fmt(o.expr)}  ({o.doc})" for o in system.outputs]
     if system.section is not None:
         sec = system.section
         info["section"] = {
