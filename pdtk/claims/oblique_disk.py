@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from pdtk.claims import Claim
-from pdtk.claims.rolling_disk import SIM, energy_drift
+from pdtk.claims.rolling_disk import SIM, energy_drift, three_ways
 from pdtk.derivations import oblique_disk as od
 from pdtk.derivations import rolling_disk as rd
 from pdtk.derivations.params import SeedRef
@@ -196,38 +196,19 @@ def claims() -> list[Claim]:
             numeric_label=SIM,
         )
     )
-    add(
-        Claim(
-            "psi_ss_3_28",
-            "steady bank psi_ss = S/R after the wobble dies out, Fig. 3.5 at theta0' = 10: closed vs linear",
-            analytic=lambda: closed(c.psi_ss),
-            numeric=lambda: st.linear_centre(MODEL, p_fig(), SPEED, [BANK, 0, 0, 0])[0],
-            seed=SeedRef("0.001010101010", "eq. 3.28 (= 1/990)"),
-            tol=1e-15,
-            numeric_label=LIN,
-        )
-    )
-    add(
-        Claim(
-            "psi_ss_sim",
-            "steady bank psi_ss: closed form (linear) vs nonlinear simulation (tau = 60)",
-            analytic=lambda: closed(c.psi_ss),
-            numeric=lambda: settled()[1],
-            tol=5e-11,
-            numeric_label=SIM,
-            note="linear and nonlinear differ by O(Delta psi_0^3): 1.2e-11 here (psi_ss_order)",
-        )
-    )
-    add(
-        Claim(
-            "psi_ss_seed_numerics",
-            "the seed's simulated psi_ss against pdtk's simulation (C at rtol 1e-12 and scipy at 1e-13 agree to 2e-15)",
-            numeric=lambda: settled()[1],
-            seed=SeedRef("0.001010101016", "Sec. 3.4.2, after eq. 3.28 (MATLAB)"),
-            seed_wrong=True,
-            numeric_label=SIM,
-            note="6e-12 off: beyond the seed's 12 printed digits, within a default-tolerance integration",
-        )
+    lin = functools.partial(st.linear_centre, MODEL, p_fig(), SPEED, [BANK, 0, 0, 0])
+    out += three_ways(
+        "psi_ss",
+        "steady bank psi_ss = S/R after the wobble dies out, Fig. 3.5 at theta0' = 10 (eq. 3.28)",
+        lambda: closed(c.psi_ss),
+        lambda: lin()[0],
+        lambda: settled()[1],
+        SeedRef("0.001010101010", "eq. 3.28 (= 1/990)"),
+        SeedRef("0.001010101016", "Sec. 3.4.2, after eq. 3.28 (MATLAB)"),
+        simulated_wrong=True,
+        sim_tol=5e-11,
+        note="tau = 60; linear and nonlinear differ by O(Delta psi_0^3), 1.2e-11 here (psi_ss_order); C at rtol "
+        "1e-12 and scipy at 1e-13 agree to 2e-15, the seed's MATLAB value is 6e-12 off",
     )
     add(
         Claim(
@@ -239,37 +220,16 @@ def claims() -> list[Claim]:
             numeric_label="observed order over Delta psi_0 = 2e-3, 1e-3, 5e-4",
         )
     )
-    add(
-        Claim(
-            "phi_dot_ss_3_29",
-            "steady heading rate phi'_ss (eqs 3.19, 3.29), theta0' = 10: closed form vs linear model (the printed "
-            "formula gives pdtk's value; the printed number is off in the 7th digit)",
-            analytic=lambda: closed(c.phi_dot_star),
-            numeric=lambda: st.linear_centre(MODEL, p_fig(), SPEED, [BANK, 0, 0, 0])[1],
-            seed=SeedRef("-0.00006734011", "eq. 3.29"),
-            seed_wrong=True,
-            tol=1e-15,
-            numeric_label=LIN,
-        )
-    )
-    add(
-        Claim(
-            "phi_dot_ss_sim",
-            "steady heading rate phi'_ss: closed form (linear) vs nonlinear simulation (tau = 60)",
-            analytic=lambda: closed(c.phi_dot_star),
-            numeric=lambda: settled()[3],
-            tol=1e-10,
-            numeric_label=SIM,
-        )
-    )
-    add(
-        Claim(
-            "phi_dot_ss_seed_numerics",
-            "the seed's simulated phi'_ss against pdtk's simulation",
-            numeric=lambda: settled()[3],
-            seed=SeedRef("-0.00006734009", "Sec. 3.4.2, after eq. 3.29 (MATLAB)"),
-            numeric_label=SIM,
-        )
+    out += three_ways(
+        "phi_dot_ss",
+        "steady heading rate phi'_ss (eqs 3.19, 3.29), theta0' = 10 (the printed formula gives pdtk's value; "
+        "the printed number is off in the 7th digit)",
+        lambda: closed(c.phi_dot_star),
+        lambda: lin()[1],
+        lambda: settled()[3],
+        SeedRef("-0.00006734011", "eq. 3.29"),
+        SeedRef("-0.00006734009", "Sec. 3.4.2, after eq. 3.29 (MATLAB)"),
+        linear_wrong=True,
     )
     add(
         Claim(

@@ -110,6 +110,52 @@ def boundary(axial: float, diametral: float) -> str:
     return f"{st.outcome(MODEL, p, math.sqrt(0.95 * crit))} below, {st.outcome(MODEL, p, math.sqrt(1.05 * crit))} above"
 
 
+def three_ways(
+    key: str,
+    what: str,
+    closed_value,
+    linear_value,
+    simulated,
+    seed_linear: SeedRef,
+    seed_simulated: SeedRef,
+    linear_wrong: bool = False,
+    simulated_wrong: bool = False,
+    sim_tol: float = 1e-10,
+    note: str = "",
+) -> list[Claim]:
+    """A number of Sec. 3.4 three ways: closed form vs linear model (against the seed's linear
+    value), closed form vs nonlinear simulation, and the seed's simulated value vs pdtk's."""
+    return [
+        Claim(
+            f"{key}_linear",
+            f"{what}: closed form vs linear model",
+            analytic=closed_value,
+            numeric=linear_value,
+            seed=seed_linear,
+            seed_wrong=linear_wrong,
+            tol=1e-15,
+            numeric_label=LIN + ", projection on ker A",
+        ),
+        Claim(
+            f"{key}_sim",
+            f"{what}: closed form (linear) vs nonlinear simulation",
+            analytic=closed_value,
+            numeric=simulated,
+            tol=sim_tol,
+            numeric_label=SIM,
+            note=note,
+        ),
+        Claim(
+            f"{key}_seed_numerics",
+            f"{what}: the seed's simulation vs pdtk's",
+            numeric=simulated,
+            seed=seed_simulated,
+            seed_wrong=simulated_wrong,
+            numeric_label=SIM,
+        ),
+    ]
+
+
 def claims() -> list[Claim]:
     c = cf()
     out: list[Claim] = []
@@ -176,37 +222,17 @@ def claims() -> list[Claim]:
                 numeric_label=SIM + ", bank-rate kick 1e-4, tau <= 80",
             )
         )
-    add(
-        Claim(
-            "psi_star_3_25",
-            "centre psi* of the wobble, Fig. 3.4 case (eq. 3.25): closed form vs linear model",
-            analytic=lambda: closed(c.psi_star),
-            numeric=lambda: st.linear_centre(MODEL, st.pvec(MODEL), SPEED, [BANK, 0, 0, 0])[0],
-            seed=SeedRef("0.00101010", "eq. 3.25 (= 1/990)"),
-            tol=1e-15,
-            numeric_label=LIN + ", projection on ker A",
-        )
-    )
-    add(
-        Claim(
-            "psi_star_sim",
-            "centre psi* of the wobble: closed form vs nonlinear simulation (tau <= 5, 7 periods)",
-            analytic=lambda: closed(c.psi_star),
-            numeric=lambda: wobble()[0],
-            tol=1e-10,
-            numeric_label=SIM,
-            note="error O(Delta psi_0^3): see psi_star_order",
-        )
-    )
-    add(
-        Claim(
-            "psi_star_seed_numerics",
-            "the seed's simulated psi* (Sec. 3.4.1) against pdtk's simulation",
-            numeric=lambda: wobble()[0],
-            seed=SeedRef("0.00101007", "Sec. 3.4.1, after eq. 3.25 (MATLAB)"),
-            seed_wrong=True,
-            numeric_label=SIM,
-        )
+    lin = functools.partial(st.linear_centre, MODEL, st.pvec(MODEL), SPEED, [BANK, 0, 0, 0])
+    out += three_ways(
+        "psi_star",
+        "centre psi* of the wobble, Fig. 3.4 (eq. 3.25)",
+        lambda: closed(c.psi_star),
+        lambda: lin()[0],
+        lambda: wobble()[0],
+        SeedRef("0.00101010", "eq. 3.25 (= 1/990)"),
+        SeedRef("0.00101007", "Sec. 3.4.1, after eq. 3.25 (MATLAB)"),
+        simulated_wrong=True,
+        note="tau <= 5, 7 periods; the difference is O(Delta psi_0^3): see psi_star_order",
     )
     add(
         Claim(
@@ -219,29 +245,16 @@ def claims() -> list[Claim]:
             numeric_label="observed order over Delta psi_0 = 2e-3, 1e-3, 5e-4",
         )
     )
-    add(
-        Claim(
-            "phi_dot_star_3_26",
-            "centre phi'* of the heading rate (eqs 3.10, 3.26): closed form vs linear model",
-            analytic=lambda: closed(c.phi_dot_star),
-            numeric=lambda: st.linear_centre(MODEL, st.pvec(MODEL), SPEED, [BANK, 0, 0, 0])[1],
-            seed=SeedRef("-0.00011675", "eq. 3.26"),
-            seed_wrong=True,
-            tol=1e-15,
-            numeric_label=LIN,
-        )
-    )
-    add(
-        Claim(
-            "phi_dot_star_sim",
-            "centre phi'* of the heading rate: closed form vs nonlinear simulation",
-            analytic=lambda: closed(c.phi_dot_star),
-            numeric=lambda: wobble()[1],
-            seed=SeedRef("-0.00011673", "Sec. 3.4.1, after eq. 3.26 (MATLAB)"),
-            seed_wrong=True,
-            tol=1e-10,
-            numeric_label=SIM,
-        )
+    out += three_ways(
+        "phi_dot_star",
+        "centre phi'* of the heading rate (eqs 3.10, 3.26)",
+        lambda: closed(c.phi_dot_star),
+        lambda: lin()[1],
+        lambda: wobble()[1],
+        SeedRef("-0.00011675", "eq. 3.26"),
+        SeedRef("-0.00011673", "Sec. 3.4.1, after eq. 3.26 (MATLAB)"),
+        linear_wrong=True,
+        simulated_wrong=True,
     )
     add(
         Claim(
