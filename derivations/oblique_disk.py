@@ -164,6 +164,17 @@ class ClosedForms(rd.ClosedForms):
         ]
 
     seed_labels = ("eq. 3.13", "eq. 3.14", "eq. 3.15")
+    linear_labels = ("eq. 3.16", "eq. 3.17", "eq. 3.18")
+
+    def seed_linear_equations(self) -> list[sp.Expr]:
+        """(3.16)-(3.18) as printed."""
+        pdd, sdd, tdd = ACCEL
+        p2 = 1 / (J2 + 1)
+        return [
+            (1 + p2 * (1 + 2 * A)) * sdd + 2 * C * p2 * pdd - 2 * speed * phi_dot - 2 * p2 * psi,
+            (1 + p2 * (2 * B - 1)) * pdd + 2 * C * p2 * sdd + 2 * (1 - p2) * speed * psi_dot,
+            tdd,
+        ]
 
     def seed_comparison(self) -> dict[str, sp.Expr]:
         """Each printed equation on the derived motion: zero where the seed is right."""

@@ -290,6 +290,23 @@ class ClosedForms:
             tdd + s * pdd + (1 + l2) * c * phi_dot * psi_dot,
         ]
 
+    linear_labels = ("eq. 3.7", "eq. 3.8", "eq. 3.9")
+
+    def seed_linear_equations(self) -> list[sp.Expr]:
+        """(3.7)-(3.9) as printed, in the perturbations (psi, phi', psi', theta') and ACCEL."""
+        pdd, sdd, tdd = ACCEL
+        l2 = 1 / (axial + 1)
+        return [(1 + l2) * sdd - 2 * speed * phi_dot - 2 * l2 * psi, pdd + 2 * speed * psi_dot, tdd]
+
+    def seed_linear_residuals(self) -> dict[str, sp.Expr]:
+        """Each printed linear equation on the derived linearization: zero where it is right."""
+        rows = dict(zip(self.lin_state, self.A * sp.Matrix(self.lin_state)))
+        acc = dict(zip(ACCEL, (rows[phi_dot], rows[psi_dot], rows[theta_dot])))
+        out = {}
+        for label, e in zip(self.linear_labels, self.seed_linear_equations()):
+            out[label] = sp.factor(sp.cancel(e.subs(acc).subs(diametral, axial / 2)))
+        return out
+
     def seed_comparison(self) -> dict[str, sp.Expr]:
         """Each printed equation on the derived motion (thin disk): zero where the seed is right."""
         eqs = [e.subs(diametral, axial / 2) for e in self.seed_equations()]
@@ -316,6 +333,9 @@ class ClosedForms:
             f"phi'* (eqs 3.10, 3.26; {v})": self.thin(self.phi_dot_star),
             "steady circle theta'(psi, phi')": self.steady_theta_dot,
             "printed equations on the derived motion (0: right)": sp.Matrix(list(self.seed_comparison().values())),
+            "printed linearized equations on the derived linearization (0: right)": sp.Matrix(
+                list(self.seed_linear_residuals().values())
+            ),
         }
 
     # -- numbers --------------------------------------------------------------------------------

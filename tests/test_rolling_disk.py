@@ -278,3 +278,20 @@ def test_codegen_output_compiles_standalone(model, bad, cc, tmp_path):
     assert float(x) == pytest.approx(xs[-1, 6], abs=1e-9)
     assert float(energy) == pytest.approx(float(mod.energy(x0, mod.params_array())), abs=1e-10)
     assert second == "1"  # ERR_PARAMS
+
+
+def test_trajectory_of_a_hybrid_model_ends_at_its_first_terminal_event():
+    """The sampler added to every runtime: before the first collision it is the flow, then it stops."""
+    from pdtk.codegen import compile as compile_model
+    from pdtk.derivations import rimless_wheel_2d as rw
+
+    p = np.asarray(rw.PARAMS.defaults().vector)
+    x0 = np.array([-math.pi / 6 + math.pi / 15, 1.0])  # just after a collision, rolling downhill
+    _, t_event, _, status = compile_model("rimless_wheel_2d", "numpy").flow(x0, p)
+    assert status == 0
+    times = np.array([0.0, 0.3, 0.6, 0.9, 1.2, 1.5]) * t_event
+    expect = int(np.sum(times < t_event))
+    for backend in ("numpy", "c"):
+        xs, reached, status = compile_model("rimless_wheel_2d", backend).trajectory(x0, p, times)
+        assert (status, reached) == (0, expect)
+        assert np.all(np.isnan(xs[reached:])) and np.all(np.isfinite(xs[:reached]))

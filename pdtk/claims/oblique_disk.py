@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from pdtk.claims import Claim
-from pdtk.claims.rolling_disk import SIM, energy_drift, three_ways
+from pdtk.claims.rolling_disk import SIM, energy_drift, linear_mismatch, three_ways
 from pdtk.derivations import oblique_disk as od
 from pdtk.derivations import rolling_disk as rd
 from pdtk.derivations.params import SeedRef
@@ -107,6 +107,16 @@ def claims() -> list[Claim]:
             "with A = B = C = 0 the derived equations are the disk's (3.2)-(3.4) (rho^2 = lambda^2)",
             analytic=_reduces,
             seed=SeedRef("none", "Sec. 3.3, last paragraph"),
+        )
+    )
+    add(
+        Claim(
+            "linear_3_16_to_3_18",
+            "printed linearized equations (3.16)-(3.18) on the derived linearization: equations that differ",
+            analytic=lambda: " ".join(k for k, v in c.seed_linear_residuals().items() if not v.is_zero) or "none",
+            numeric=lambda: linear_mismatch(MODEL, c, p_fig(), {od.J2: 0.5, od.A: 0.5, od.B: 0.5, od.C: 0.25}),
+            seed=SeedRef("none", "eqs 3.16-3.18"),
+            numeric_label=LIN + ", 50 random perturbations",
         )
     )
     for name, place in (("Q", "eq. 3.21"), ("R", "eq. 3.21")):

@@ -71,6 +71,20 @@ def seed_equation_mismatch() -> float:
     return worst
 
 
+def linear_mismatch(model: str, closed_forms, p, values: dict) -> str:
+    """Which printed linear equations the generated Jacobian violates (numpy, random perturbations)."""
+    args = [rd.psi, rd.phi_dot, rd.psi_dot, rd.theta_dot, *rd.ACCEL, rd.speed]
+    eqs = [sp.lambdify(args, e.subs(values), "math") for e in closed_forms.seed_linear_equations()]
+    a = st.jacobian(model, p, SPEED)
+    worst = [0.0] * len(eqs)
+    for x in np.random.default_rng(13).uniform(-1, 1, (50, 4)):
+        dx = a @ x
+        acc = (dx[1], dx[2], dx[3])  # phi'', psi'', theta''
+        for k, f in enumerate(eqs):
+            worst[k] = max(worst[k], abs(f(*x, *acc, SPEED)))
+    return " ".join(lbl for lbl, w in zip(closed_forms.linear_labels, worst) if w > 1e-9) or "none"
+
+
 def energy_drift(model: str = MODEL, **params) -> float:
     p = st.pvec(model, **params)
     t = np.linspace(0.0, 5.0, 501)
@@ -169,6 +183,16 @@ def claims() -> list[Claim]:
             seed=SeedRef("none", "eqs 3.2-3.4"),
             analytic_label="Kane, nonholonomic; residual of each printed equation",
             numeric_label="C rhs vs numpy solve of the printed equations, 200 states",
+        )
+    )
+    add(
+        Claim(
+            "linear_3_7_to_3_9",
+            "printed linearized equations (3.7)-(3.9) on the derived linearization: equations that differ",
+            analytic=lambda: " ".join(k for k, v in c.seed_linear_residuals().items() if not v.is_zero) or "none",
+            numeric=lambda: linear_mismatch(MODEL, c, st.pvec(MODEL), {rd.axial: 0.5}),
+            seed=SeedRef("none", "eqs 3.7-3.9"),
+            numeric_label=LIN + ", 50 random perturbations",
         )
     )
     add(
