@@ -92,7 +92,7 @@ def _build() -> HybridSystem:
         guards=(),
         energy=e,
         eom=eom,
-        state_doc=rd.MODEL.derive().state_doc,
+        state_doc=rd.STATE_DOC,
         notes=("tau = t sqrt(g/r); inertias in m_T r^2; rho^2 = 1/(2J + 1)",),
         outputs=(*rd.centre_outputs(), Output("energy", e, "total energy T + V in m_T g r")),
     )

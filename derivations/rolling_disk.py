@@ -120,6 +120,18 @@ MECHANICS = nh.NonholonomicSystem(
 )
 
 
+STATE_DOC = (
+    "phi: heading, rad (3-1-2 Euler angles, App. D)",
+    "psi: bank, rad",
+    "theta: pitch (rolling angle), rad",
+    "phi_dot = phi'",
+    "psi_dot = psi'",
+    "theta_dot = theta' (forward rolling > 0)",
+    "x: contact point on the ground, units of r",
+    "y: contact point on the ground, units of r",
+)
+
+
 def centre_outputs() -> tuple[Output, ...]:
     """The disk centre G above the contact point (x, y): x_G, y_G, z_G in units of r."""
     frame = me.ReferenceFrame("F")
@@ -143,16 +155,7 @@ def _build() -> HybridSystem:
         guards=(),
         energy=e,
         eom=eom,
-        state_doc=(
-            "phi: heading, rad (3-1-2 Euler angles, App. D)",
-            "psi: bank, rad",
-            "theta: pitch (rolling angle), rad",
-            "phi_dot = phi'",
-            "psi_dot = psi'",
-            "theta_dot = theta' (forward rolling > 0)",
-            "x: contact point on the ground, units of r",
-            "y: contact point on the ground, units of r",
-        ),
+        state_doc=STATE_DOC,
         notes=("tau = t sqrt(g/r); inertias in m r^2; lambda^2 = 1/(I_a + 1) (eq. 3.5)",),
         outputs=(*centre_outputs(), Output("energy", e, "total energy T + V in m g r")),
     )

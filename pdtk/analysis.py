@@ -118,7 +118,11 @@ def refine(system: NumericSystem, p, guess: Guess, **kw) -> FixedPointReport:
 def fixed_points(model: Model, params, system: NumericSystem | None = None, **kw) -> list[FixedPointReport]:
     """Every fixed point the model predicts at ``params``, each refined numerically."""
     if model.guesses is None:
-        raise ValueError(f"model `{model.name}` declares no fixed-point guesses")
+        from pdtk.errors import PdtkError
+
+        raise PdtkError(
+            f"model `{model.name}` declares no fixed-point guesses (no return map: a pure flow has no impacts)"
+        )
     system = system or NumericSystem.of(model)
     p = system.params(params)
     return [refine(system, p, g, **kw) for g in model.guesses(params)]

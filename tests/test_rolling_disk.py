@@ -177,10 +177,13 @@ def test_negative_speed_is_refused_by_the_closed_forms():
         rd.closed_forms().evaluate(rd.closed_forms().psi_star, {}, {"speed": -5.0})
 
 
-def test_bad_parameters_from_the_cli():
+def test_bad_parameters_from_the_cli(capsys):
     from pdtk.cli import main
 
     assert main(["limit-cycle", "oblique_disk", "--param", "C=2"]) == 2
+    assert "positive semidefiniteness A*B >= C**2" in capsys.readouterr().err
+    assert main(["limit-cycle", "rolling_disk"]) == 2  # a pure flow has no return map: a clear error
+    assert "pure flow" in capsys.readouterr().err
 
 
 def test_c_numpy_and_scipy_trajectories_agree():
