@@ -254,6 +254,18 @@ def claims() -> list[Claim]:
             numeric_label=SIM,
         )
     )
+    ratios = functools.partial(st.pitch_rate_ratios, MODEL, p_fig(), SPEED, BANK)
+    for key, seed_value in (("bank change", "150"), ("heading rate", "1000")):
+        add(
+            Claim(
+                f"pitch_change_vs_{key.replace(' ', '_')}",
+                f"the steady pitch-rate change is about {seed_value} x smaller than the steady {key}",
+                numeric=lambda key=key: ratios()[f"{key}/pitch change"],
+                seed=SeedRef(seed_value, "Sec. 3.4.2, last paragraph ('about')"),
+                seed_tol=0.1 * float(seed_value),
+                numeric_label=SIM + ", tau = 60",
+            )
+        )
     add(
         Claim(
             "energy_drift",

@@ -314,6 +314,19 @@ def claims() -> list[Claim]:
             numeric_label=SIM,
         )
     )
+    ratios = functools.partial(st.pitch_rate_ratios, MODEL, st.pvec(MODEL), SPEED, BANK)
+    for key, seed_value in (("bank", "80"), ("bank rate", "750"), ("heading rate", "1000")):
+        add(
+            Claim(
+                f"pitch_amplitude_vs_{key.replace(' ', '_')}",
+                f"pitch-rate oscillation (second order) is about {seed_value} x smaller than the {key}'s "
+                "(amplitudes over tau <= 5)",
+                numeric=lambda key=key: ratios()[f"{key}/pitch amplitude"],
+                seed=SeedRef(seed_value, "Sec. 3.4.2, last paragraph ('about')"),
+                seed_tol=0.1 * float(seed_value),
+                numeric_label=SIM,
+            )
+        )
     add(
         Claim(
             "energy_drift",

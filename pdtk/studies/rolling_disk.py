@@ -93,6 +93,24 @@ def centre_of_wobble(model: str, p, speed: float, bank: float, t_end: float = 5.
     return psi_c, phi_c, period
 
 
+def pitch_rate_ratios(model: str, p, speed: float, bank: float, t_end: float = 5.0) -> dict[str, float]:
+    """The seed's second-order observations (Sec. 3.4.2, last paragraph): how much smaller the
+    pitch-rate change is than the other states' (oscillation amplitudes over tau <= t_end, and the
+    changes from the start to the final state)."""
+    t = np.linspace(0.0, t_end, 5001)
+    xs = simulate(model, p, upright(speed, bank), t)
+    amp = (np.max(xs, axis=0) - np.min(xs, axis=0)) / 2
+    end = simulate(model, p, upright(speed, bank), [60.0])[-1]
+    d_pitch = end[THETA_DOT] - speed
+    return {
+        "bank/pitch amplitude": amp[PSI] / amp[THETA_DOT],
+        "bank rate/pitch amplitude": amp[PSI_DOT] / amp[THETA_DOT],
+        "heading rate/pitch amplitude": amp[PHI_DOT] / amp[THETA_DOT],
+        "bank change/pitch change": (end[PSI] - bank) / d_pitch,
+        "heading rate/pitch change": abs(end[PHI_DOT]) / d_pitch,
+    }
+
+
 def settled(model: str, p, speed: float, bank: float, t_end: float = 60.0) -> np.ndarray:
     """The state after the wobble has died out (Fig. 3.5)."""
     return simulate(model, p, upright(speed, bank), [t_end])[-1]
