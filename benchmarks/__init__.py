@@ -18,6 +18,20 @@ BENCHMARKS = {
 }
 
 
+def fresh_process_seconds(code: str) -> tuple[float, float]:
+    """Run ``code`` (which prints its own timing) in a new interpreter outside the checkout (``python
+    -c`` puts the cwd on sys.path); returns (the printed seconds, seconds including start-up)."""
+    import subprocess
+    import sys
+    import tempfile
+    import time
+
+    t0 = time.perf_counter()
+    with tempfile.TemporaryDirectory() as tmp:
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=tmp)
+    return float(out.stdout), time.perf_counter() - t0
+
+
 def run_benchmarks(quick: bool = False, only: str | None = None) -> list[dict]:
     out = []
     for name, target in BENCHMARKS.items():

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 import subprocess
-import sys
 import time
 
 import numpy as np
@@ -215,14 +214,9 @@ def regenerate_time(quick: bool = False) -> dict:
         "import time; t = time.perf_counter(); from pdtk.codegen import render_files; "
         "render_files('rimless_wheel_2d'); print(time.perf_counter() - t)"
     )
-    import tempfile
+    from pdtk.benchmarks import fresh_process_seconds
 
-    t0 = time.perf_counter()
-    with tempfile.TemporaryDirectory() as tmp:  # not the checkout: `python -c` puts the cwd on sys.path
-        inner = float(
-            subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=tmp).stdout
-        )
-    total = time.perf_counter() - t0
+    inner, total = fresh_process_seconds(code)
     return {
         "summary": f"derive + render C and numpy: {inner:.2f} s ({total:.2f} s with interpreter start)",
         "target": "< 10 s",

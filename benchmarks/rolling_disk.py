@@ -15,9 +15,6 @@ from __future__ import annotations
 
 import functools
 import math
-import subprocess
-import sys
-import tempfile
 import time
 
 import numpy as np
@@ -35,12 +32,9 @@ def derive_both(quick: bool = False) -> dict:
         "    m.MODEL.derive(); c = m.closed_forms(); c.critical_speed2; c.hurwitz\n"
         "print(time.perf_counter() - t)\n"
     )
-    t0 = time.perf_counter()
-    with tempfile.TemporaryDirectory() as tmp:  # not the checkout: `python -c` puts the cwd on sys.path
-        inner = float(
-            subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=tmp).stdout
-        )
-    total = time.perf_counter() - t0
+    from pdtk.benchmarks import fresh_process_seconds
+
+    inner, total = fresh_process_seconds(code)
     return {
         "summary": f"derive both models + closed forms: {inner:.1f} s ({total:.1f} s with interpreter start)",
         "target": "< 20 s",
