@@ -298,3 +298,13 @@ def test_trajectory_of_a_hybrid_model_ends_at_its_first_terminal_event():
         xs, reached, status = compile_model("rimless_wheel_2d", backend).trajectory(x0, p, times)
         assert (status, reached) == (0, expect)
         assert np.all(np.isnan(xs[reached:])) and np.all(np.isfinite(xs[:reached]))
+
+
+def test_steady_circles_linearize_to_the_kernel_of_the_linear_model():
+    """The nonlinear steady circles theta'(psi, phi') tend, for small psi and phi', to the family of
+    constant solutions of the linearization (the direction psi* : phi'* of the projector)."""
+    cf = rd.closed_forms()
+    eps, a, b = sp.symbols("epsilon a b", positive=True)
+    small = sp.limit(cf.steady_theta_dot.subs({rd.psi: eps * a, rd.phi_dot: eps * b}), eps, 0)
+    ratio = sp.simplify(cf.psi_star / cf.phi_dot_star)  # psi*/phi'* on ker A
+    assert sp.simplify(small.subs(a, ratio * b) - rd.speed) == 0
