@@ -229,10 +229,11 @@ class ClosedForms:
         self.damping = coeffs[-2] if len(coeffs) > 2 else sp.S.Zero  # s^1 coefficient of the wobble factor
         self.omega2 = sp.factor(coeffs[-1])  # wobble frequency squared (3.27 is this, not omega)
         self.period = 2 * sp.pi / sp.sqrt(self.omega2)
-        crit = sp.solve(sp.Eq(self.omega2, 0), speed**2) or sp.solve(
-            sp.Eq(self.omega2.subs(speed, sp.sqrt(speed)), 0), speed
-        )
-        self.critical_speed2 = sp.factor(crit[0])  # criterion: theta_dot0^2 > this (3.12)
+        w2 = sp.Symbol("w2")
+        in_w2 = sp.together(self.omega2.subs(speed**2, w2))
+        if in_w2.has(speed):
+            raise RuntimeError("the wobble's stiffness depends on the sign of the speed")
+        self.critical_speed2 = _linear_root(sp.numer(in_w2), w2)  # criterion: theta_dot0^2 > this (3.12)
         # Where the linear motion settles (or oscillates about): the projector on ker A (3.10, 3.25).
         x0 = sp.Matrix([bank0, heading_rate0, bank_rate0, 0])
         centre = stability.zero_projector(self.A) * x0
@@ -259,7 +260,7 @@ class ClosedForms:
         b_dot = sp.cos(psi) * acc[phi_dot] - sp.sin(psi) * psi_dot * phi_dot
         k = []
         for e in (a_dot, b_dot):
-            sample = {v: sp.Rational(k + 2, 7) for k, v in enumerate(sorted(e.free_symbols, key=str))}
+            sample = {v: sp.Rational(i + 2, 7) for i, v in enumerate(sorted(e.free_symbols, key=str))}
             if not sp.N(e.subs(psi_dot, 0).subs(sample), 30).is_zero:  # nonzero at a point: not of this form
                 return None
             per = sp.simplify(sp.expand(sp.cancel(e.xreplace(back) / psi_dot)))
