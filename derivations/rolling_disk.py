@@ -275,6 +275,11 @@ class ClosedForms:
         """theta'^2 > ... in rad^2/s^2 (t, not tau): tau = t sqrt(g/r), inertias back in m r^2."""
         return sp.factor(self.critical_speed2.subs(self.dimensional) * g / r)
 
+    @property
+    def dimensional_omega2(self) -> sp.Expr:
+        """Wobble frequency squared in 1/s^2 at pitch rate ``Omega`` rad/s (``speed`` read as Omega)."""
+        return sp.factor(self.omega2.subs(self.dimensional).subs(speed, speed * sp.sqrt(r / g)) * g / r)
+
     # -- the seed's notation -------------------------------------------------------------------
     lam2 = sp.Symbol("lambda^2", positive=True)
 
@@ -333,6 +338,7 @@ class ClosedForms:
             f"criterion theta_dot0^2 > ({eq})": self.critical_speed2,
             f"criterion ({eq}; {v})": self.thin(self.critical_speed2),
             "criterion, dimensional (theta' in rad/s)": self.dimensional_critical_speed2,
+            "wobble frequency^2, dimensional (1/s^2; theta_dot0 in rad/s)": self.dimensional_omega2,
             f"psi* (eq. 3.25; {v})": self.thin(self.psi_star),
             f"phi'* (eqs 3.10, 3.26; {v})": self.thin(self.phi_dot_star),
             "steady circle theta'(psi, phi')": self.steady_theta_dot,

@@ -122,6 +122,8 @@ def test_classical_criteria():
     assert crit.subs({rd.axial: 1, rd.diametral: sp.Rational(1, 2)}) == sp.Rational(1, 4)  # hoop
     uniform = cf.dimensional_critical_speed2.subs({rd.Ia: rd.m * rd.r**2 / 2, rd.Id: rd.m * rd.r**2 / 4})
     assert sp.simplify(uniform - rd.g / (3 * rd.r)) == 0  # Omega^2 > g/(3 r)
+    wobble = cf.dimensional_omega2.subs({rd.Ia: rd.m * rd.r**2 / 2, rd.Id: rd.m * rd.r**2 / 4})
+    assert sp.simplify(wobble - (12 * rd.speed**2 - 4 * rd.g / rd.r) / 5) == 0  # (4/5)(3 Omega^2 - g/r)
     assert cf.zero_roots == 2 and cf.damping == 0  # neutral wobble: no s^1 term
     assert sp.simplify(cf.thin(cf.critical_speed2) - cf.lam2 / 2) == 0  # (3.12)
 

@@ -11,6 +11,7 @@ import functools
 import math
 
 import numpy as np
+import sympy as sp
 
 from pdtk.claims import Claim
 from pdtk.claims.rolling_disk import SIM, energy_drift, linear_mismatch, three_ways
@@ -61,8 +62,6 @@ def equations_mismatch() -> str:
     sim = st.c_sim(MODEL)
     p = p_fig()
     eqs = cf().seed_equations()
-    import sympy as sp
-
     args = [rd.psi, rd.phi_dot, rd.psi_dot, rd.theta_dot, *rd.ACCEL]
     fns = [sp.lambdify(args, e.subs({od.J2: 0.5, od.A: 0.5, od.B: 0.5, od.C: 0.25}), "math") for e in eqs]
     worst = [0.0, 0.0, 0.0]
@@ -162,6 +161,29 @@ def claims() -> list[Claim]:
             seed_formula=lambda: seed("S"),
             tol=1e-12,
             numeric_label=LIN + ": R x centre",
+        )
+    )
+    wobble = functools.partial(st.damped_wobble, MODEL, p_fig(), SPEED, BANK)
+    add(
+        Claim(
+            "decay_rate",
+            "the wobble decays at the rate Q/2 (eq. 3.20, roots -Q/2 +- i sqrt(R - Q^2/4)), Fig. 3.5 at theta0' = 10",
+            analytic=lambda: closed(c.Q / 2),
+            numeric=lambda: wobble()[0],
+            rtol=1e-4,
+            tol=0.0,
+            numeric_label=SIM + ", slope of log(peak |psi - psi_ss|)",
+        )
+    )
+    add(
+        Claim(
+            "damped_frequency",
+            "damped wobble frequency sqrt(R - Q^2/4), Fig. 3.5 at theta0' = 10",
+            analytic=lambda: closed(sp.sqrt(c.R - c.Q**2 / 4)),
+            numeric=lambda: wobble()[1],
+            rtol=1e-5,
+            tol=0.0,
+            numeric_label=SIM + ", spacing of the peaks",
         )
     )
     add(

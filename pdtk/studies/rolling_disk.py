@@ -111,6 +111,22 @@ def pitch_rate_ratios(model: str, p, speed: float, bank: float, t_end: float = 5
     }
 
 
+def damped_wobble(model: str, p, speed: float, bank: float, t_end: float = 10.0) -> tuple[float, float]:
+    """(decay rate, damped angular frequency) of psi about its final value, from the simulated
+    peaks: the slope of log(peak) against time, and pi over the mean spacing of maxima and minima."""
+    t = np.linspace(0.0, t_end, 40001)
+    xs = simulate(model, p, upright(speed, bank), t)
+    dev = xs[:, PSI] - simulate(model, p, upright(speed, bank), [60.0])[-1, PSI]
+    i = np.nonzero((np.abs(dev[1:-1]) > np.abs(dev[:-2])) & (np.abs(dev[1:-1]) >= np.abs(dev[2:])))[0] + 1
+    y0, y1, y2 = np.abs(dev[i - 1]), np.abs(dev[i]), np.abs(dev[i + 1])
+    shift = 0.5 * (y0 - y2) / (y0 - 2 * y1 + y2)  # parabola through the three samples
+    tp = t[i] + shift * (t[1] - t[0])
+    peak = y1 - 0.25 * (y0 - y2) * shift
+    keep = (tp > 1.0) & (peak > 1e-12)
+    slope = np.polyfit(tp[keep], np.log(peak[keep]), 1)[0]
+    return float(-slope), float(np.pi / np.mean(np.diff(tp[keep])))
+
+
 def settled(model: str, p, speed: float, bank: float, t_end: float = 60.0) -> np.ndarray:
     """The state after the wobble has died out (Fig. 3.5)."""
     return simulate(model, p, upright(speed, bank), [t_end])[-1]
