@@ -243,7 +243,7 @@ class ClosedForms:
         acc = {v: rhs[v] for v in (phi_dot, psi_dot, theta_dot)}
         self.steady_theta_dot = _linear_root(sp.numer(sp.together(acc[psi_dot].subs(psi_dot, 0))), theta_dot)
         steady = {psi_dot: 0, theta_dot: self.steady_theta_dot}
-        if any(not sp.simplify(acc[v].subs(steady)).is_zero for v in (phi_dot, theta_dot)):
+        if any(trig_reduce(acc[v].subs(steady)) != 0 for v in (phi_dot, theta_dot)):
             raise RuntimeError("phi'' or theta'' does not vanish on the steady circles")
         # Rolling first integrals: spin a = theta' + sin(psi) phi' and b = cos(psi) phi' obey a linear
         # ODE in psi, d(a, b)/dpsi = K(psi) (a, b) (Chaplygin); K derived from the flow. Transporting
@@ -371,22 +371,16 @@ def _linear_root(expr: sp.Expr, var: sp.Symbol) -> sp.Expr:
     expr = sp.expand(expr)
     if not sp.expand(expr.diff(var, 2)).is_zero:
         raise RuntimeError(f"not linear in {var}")
-    return sp.factor(sp.trigsimp(sp.cancel(-expr.subs(var, 0) / expr.diff(var))))
+    return sp.factor(sp.cancel(sp.expand_trig(-expr.subs(var, 0) / expr.diff(var))))
 
 
 ACCEL = sp.symbols("phi_ddot psi_ddot theta_ddot", real=True)
 
 
 def trig_reduce(expr: sp.Expr) -> sp.Expr:
-    """``expr`` (rational in sin psi, cos psi) as numerator mod sin^2 + cos^2 - 1 over its
-    denominator: zero iff ``expr`` vanishes identically. Polynomial algebra, fast where
-    ``simplify`` is not."""
-    s, c = sp.symbols("S_psi C_psi")
-    rep = {sp.tan(psi): s / c, sp.sin(2 * psi): 2 * s * c, sp.cos(2 * psi): c**2 - s**2, sp.sin(psi): s, sp.cos(psi): c}
-    num, den = sp.fraction(sp.together(sp.expand(sp.sympify(expr).xreplace(rep))))
-    rem = sp.rem(sp.Poly(sp.expand(num), c), sp.Poly(c**2 + s**2 - 1, c)).as_expr()
-    back = {s: sp.sin(psi), c: sp.cos(psi)}
-    return sp.factor(rem.xreplace(back)) / sp.factor(den.xreplace(back)) if rem != 0 else sp.S.Zero
+    """:func:`~pdtk.derivations.nonholonomic.trig_normal` in the bank angle: zero iff ``expr``
+    vanishes identically."""
+    return nh.trig_normal(expr, (psi,))
 
 
 def residuals(system: HybridSystem, equations) -> list[sp.Expr]:

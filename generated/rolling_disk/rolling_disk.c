@@ -41,27 +41,21 @@ static void rolling_disk_rhs_impl(const struct rolling_disk_params *p, const dou
 {
     (void)p;
     (void)x;
-    const double pdtk_t0 = sin(x[1]);
-    const double pdtk_t1 = pow(pdtk_t0, 2);
-    const double pdtk_t2 = p->axial*pdtk_t1 - p->diametral*pdtk_t1 + p->diametral + pdtk_t1;
+    const double pdtk_t0 = p->axial*x[5];
+    const double pdtk_t1 = sin(x[1]);
+    const double pdtk_t2 = p->axial*x[3];
     const double pdtk_t3 = cos(x[1]);
-    const double pdtk_t4 = pdtk_t3*x[5];
-    const double pdtk_t5 = p->axial*pdtk_t4;
-    const double pdtk_t6 = sin(2*x[1]);
-    const double pdtk_t7 = pdtk_t6*x[3];
-    const double pdtk_t8 = -p->axial*pdtk_t7 + p->diametral*pdtk_t6*x[3] - pdtk_t5 - pdtk_t7;
-    const double pdtk_t9 = p->axial + 1;
-    const double pdtk_t10 = pdtk_t0*pdtk_t9;
-    const double pdtk_t11 = -pdtk_t10*pdtk_t8 - pdtk_t2*pdtk_t3*x[3]*(p->axial + 2);
-    const double pdtk_t12 = p->axial*pdtk_t2 - pdtk_t1*pow(pdtk_t9, 2) + pdtk_t2;
-    const double pdtk_t13 = x[4]/pdtk_t12;
-    const double pdtk_t14 = (1.0/2.0)*pdtk_t6*pow(x[3], 2);
+    const double pdtk_t4 = x[4]/(p->diametral*pdtk_t3);
+    const double pdtk_t5 = pdtk_t3*x[3];
+    const double pdtk_t6 = pdtk_t1*pdtk_t3*pow(x[3], 2);
+    const double pdtk_t7 = pow(p->axial, 2);
+    const double pdtk_t8 = pow(pdtk_t3, 2);
     dx[0] = x[3];
     dx[1] = x[4];
     dx[2] = x[5];
-    dx[3] = pdtk_t13*(-pdtk_t10*pdtk_t11 + pdtk_t12*pdtk_t8)/pdtk_t2;
-    dx[4] = (p->axial*pdtk_t14 - p->diametral*pdtk_t14 + pdtk_t0 + pdtk_t14 + pdtk_t4*x[3] + pdtk_t5*x[3])/(p->diametral + 1);
-    dx[5] = pdtk_t11*pdtk_t13;
+    dx[3] = -pdtk_t4*(-2*p->diametral*pdtk_t1*x[3] + pdtk_t0 + pdtk_t1*pdtk_t2);
+    dx[4] = (p->axial*pdtk_t6 - p->diametral*pdtk_t6 + pdtk_t0*pdtk_t5 + pdtk_t1 + pdtk_t5*x[5] + pdtk_t6)/(p->diametral + 1);
+    dx[5] = -pdtk_t4*(2*p->axial*p->diametral*x[3] + p->axial*pdtk_t8*x[3] - p->diametral*pdtk_t2*pdtk_t8 + 2*p->diametral*x[3] - pdtk_t0*pdtk_t1 - pdtk_t1*pdtk_t7*x[5] - pdtk_t2 + pdtk_t7*pdtk_t8*x[3] - pdtk_t7*x[3])/(p->axial + 1);
     dx[6] = x[5]*cos(x[0]);
     dx[7] = x[5]*sin(x[0]);
 }
