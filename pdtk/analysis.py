@@ -129,7 +129,11 @@ def fixed_points(model: Model, params, system: NumericSystem | None = None, **kw
     are reported once.
     """
     if model.guesses is None:
-        raise ValueError(f"model `{model.name}` declares no fixed-point guesses")
+        from pdtk.errors import PdtkError
+
+        raise PdtkError(
+            f"model `{model.name}` declares no fixed-point guesses (no return map: a pure flow has no impacts)"
+        )
     system = system or NumericSystem.of(model)
     p = system.params(params)
     reports: list[FixedPointReport] = []

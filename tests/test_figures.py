@@ -23,3 +23,9 @@ def test_pdf_and_name_forms(tmp_path):
 def test_unknown_figure_lists_the_known_ones():
     with pytest.raises(PdtkError, match="known figures: fig2.10"):
         make_figure("9.99")
+
+
+def test_out_may_be_a_folder(tmp_path):
+    path = make_figure("2.26", out=str(tmp_path), quick=True)
+    assert path == tmp_path / "fig2.26.png" and path.stat().st_size > 0
+    assert [p.name for p in tmp_path.iterdir()] == ["fig2.26.png"]  # no temporary file left behind

@@ -203,6 +203,8 @@ _CLAIM_MODULES = {
     "rimless_wheel_2d": "pdtk.claims.rimless_wheel_2d",
     "walker_2d": "pdtk.claims.walker_2d",
     "simplest_walker": "pdtk.claims.simplest_walker",
+    "rolling_disk": "pdtk.claims.rolling_disk",
+    "oblique_disk": "pdtk.claims.oblique_disk",
 }
 
 

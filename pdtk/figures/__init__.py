@@ -7,6 +7,7 @@ Newton fixed points, iterated basins), so a figure is also a visual cross-check.
 from __future__ import annotations
 
 import importlib
+import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,6 +35,10 @@ def _wk(name: str, title: str, function: str) -> Figure:
     return Figure(name, title, "pdtk.figures.walker_2d", function)
 
 
+def _disk(name: str, title: str, function: str) -> Figure:
+    return Figure(name, title, "pdtk.figures.rolling_disk", function)
+
+
 FIGURES: dict[str, Figure] = {
     f.name: f
     for f in [
@@ -55,6 +60,9 @@ FIGURES: dict[str, Figure] = {
         _wk("fig5.13", "The simplest walker's gait at slope 0.009 (Coleman Fig. 5.13)", "fig_5_13"),
         _wk("simplest.bifurcation", "Simplest walker: period doubling into chaos against the slope", "bifurcation"),
         _wk("simplest.basin", "Simplest walker: basin of attraction in (theta, theta') at slope 0.009", "basin"),
+        _disk("fig3.4", "Uniform rolling disk after a bank disturbance (Coleman Fig. 3.4)", "fig_3_4"),
+        _disk("fig3.5", "Disk with oblique masses after a bank disturbance (Coleman Fig. 3.5)", "fig_3_5"),
+        _disk("disk.stability", "Critical speed against the inertias, disk and oblique masses", "stability_diagram"),
     ]
 }
 
@@ -66,6 +74,16 @@ def _normalise(name: str) -> str:
     return f"fig{key.removeprefix('fig').strip('.')}"
 
 
+def _target(key: str, fmt: str, out: str | None) -> Path:
+    """Where the figure goes: ``out`` itself, or ``<out>/<key>.<fmt>`` when ``out`` is a folder."""
+    if not out:
+        return Path(f"{key}.{fmt}")
+    path = Path(out)
+    if path.is_dir() or out.endswith(("/", os.sep)):
+        return path / f"{key}.{fmt}"
+    return path
+
+
 def make_figure(
     name: str,
     fmt: str = "png",
@@ -73,7 +91,8 @@ def make_figure(
     quick: bool = False,
     progress: Callable[[str], None] | None = None,
 ) -> Path:
-    """Render figure ``name`` to ``out`` (default ``<name>.<fmt>``) and return the path."""
+    """Render figure ``name`` to ``out`` (a file, or a folder for ``<name>.<fmt>`` in it; default
+    ``<name>.<fmt>`` here) and return the path."""
     key = _normalise(name)
     if key not in FIGURES:
         raise PdtkError(f"unknown figure `{name}`; known figures: {', '.join(FIGURES)}")
@@ -86,8 +105,8 @@ def make_figure(
         import matplotlib.pyplot as plt
     except ImportError:
         raise PdtkError("figures need matplotlib: pip install 'pdtk[plot]'") from None
+    target = _target(key, fmt, out)
     fig = FIGURES[key].render(quick=quick)
-    target = Path(out) if out else Path(f"{key}.{fmt}")
     with atomic_path(target) as tmp:
         fig.savefig(tmp, format=fmt, dpi=150, bbox_inches="tight")
     plt.close(fig)
