@@ -74,7 +74,7 @@ class NonholonomicEquations:
     mass_matrix: sp.Matrix
     forcing: sp.Matrix
     dependent_rates: sp.Matrix
-    method: str = "kane, nonholonomic"
+    method: str = "kane, with the velocity constraints"
 
     def accelerations(self) -> sp.Matrix:
         """``u' = M^-1 F``. Up to three speeds by Cramer's rule put in :func:`trig_normal` form

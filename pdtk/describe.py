@@ -39,7 +39,7 @@ def describe(model: Model, latex: bool = False) -> dict:
         }
         lines += [
             "",
-            f"equations of motion ({eom.method}'s method): M u' = F with q' = u",
+            f"equations of motion ({_method_name(eom.method)}): M u' = F with q' = u",
             f"  M = {fmt(eom.mass_matrix)}",
             f"  F = {fmt(eom.forcing)}",
         ]
@@ -84,3 +84,9 @@ def describe(model: Model, latex: bool = False) -> dict:
         lines += ["", "closed forms:"] + [f"  {k}: {fmt(v)}" for k, v in summary.items()]
     info["text"] = "\n".join(lines)
     return info
+
+
+def _method_name(method: str) -> str:
+    """``kane`` -> ``Kane's method``; ``kane, with ...`` -> ``Kane's method, with ...``."""
+    name, _, rest = method.partition(",")
+    return f"{name.strip().capitalize()}'s method" + (f",{rest}" if rest else "")
