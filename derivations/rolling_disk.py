@@ -202,6 +202,12 @@ def misprinted_entries(name: str) -> str:
 # Closed forms
 
 
+HURWITZ_LABEL = (
+    "Routh-Hurwitz determinants (all > 0 <=> asymptotically stable;"
+    " all 0 when nothing dissipates: then at best neutral stability)"
+)
+
+
 class ClosedForms:
     """Closed forms of Sec. 3.2 from the derived flow: linearization about upright rolling at
     ``theta' = theta_dot0``, characteristic polynomial, criterion, steady circles, wobble centre.
@@ -333,7 +339,7 @@ class ClosedForms:
             "reduced linear state": sp.Matrix(self.lin_state),
             "A = df/dx at upright rolling theta' = theta_dot0": self.A,
             f"characteristic polynomial / s^{self.zero_roots}": self.char_poly.as_expr(),
-            "Routh-Hurwitz determinants (all > 0 <=> asymptotically stable; all 0 when nothing dissipates: then at best neutral stability)": sp.Matrix(self.hurwitz),
+            HURWITZ_LABEL: sp.Matrix(self.hurwitz),
             f"wobble frequency^2 (eq. 3.27; {v})": self.thin(self.omega2),
             f"criterion theta_dot0^2 > ({eq})": self.critical_speed2,
             f"criterion ({eq}; {v})": self.thin(self.critical_speed2),
