@@ -4,6 +4,7 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -115,3 +116,16 @@ def test_regenerate_check_detects_a_stale_file(capsys, tmp_path):
     path.write_text(path.read_text() + "/* edited */\n")
     code, out, err = run(capsys, "regenerate", "--check", "--dir", str(tmp_path))
     assert code == 1 and "differs" in out and str(path) in out
+
+
+def test_every_source_folder_is_a_listed_package():
+    """A new model's generated folder (or any new subfolder with code) must ship in the wheel."""
+    tomllib = pytest.importorskip("tomllib")  # Python >= 3.11
+    root = Path(__file__).resolve().parents[1]
+    config = tomllib.loads((root / "pyproject.toml").read_text())["tool"]["setuptools"]
+    listed = set(config["packages"])
+    for package, folder in config["package-dir"].items():
+        for path in (root / folder).rglob("*"):
+            if path.is_dir() and any(path.glob("*.py")) and "__pycache__" not in path.parts:
+                name = ".".join([package, *path.relative_to(root / folder).parts])
+                assert name in listed, f"{name} ({path}) is missing from pyproject's packages"
