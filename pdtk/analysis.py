@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pdtk.derivations.hybrid import Guess, Model
+from pdtk.errors import PdtkError
 from pdtk.numerics import continuation, hybrid
 from pdtk.numerics.fixedpoints import FixedPoint, multipliers, newton
 from pdtk.numerics.system import NumericSystem
@@ -129,8 +130,6 @@ def fixed_points(model: Model, params, system: NumericSystem | None = None, **kw
     are reported once.
     """
     if model.guesses is None:
-        from pdtk.errors import PdtkError
-
         raise PdtkError(
             f"model `{model.name}` declares no fixed-point guesses (no return map: a pure flow has no impacts)"
         )
