@@ -392,14 +392,20 @@ def _require_downhill(model: str, params) -> None:
         )
 
 
+# The seed's printed gaits, section (theta_st, theta_st', theta_sw') just after heelstrike
+GAIT_FIG_5_5 = (-0.1847, 0.2080, -0.0220)  # Fig. 5.5 caption, q*
+GAIT_FIG_5_11_DOUBLE = (-0.1924, 0.2043, -0.3061)  # Fig. 5.11 caption, double swing
+GAIT_FIG_5_11_SINGLE = (-0.1255, 0.2615, -0.1641)  # Fig. 5.11 caption, single swing
+
+
 def guesses(params) -> list[Guess]:
     """The seed's gaits as Newton starts at their own parameters (Figs 5.5, 5.11: section
     (theta_st, theta_st', theta_sw') as printed), carried to ``params`` by continuation."""
     _require_downhill("walker_2d", params)
     return [
-        Guess("gait", (-0.1847, 0.2080, -0.0220), "the period-one gait of Fig. 5.5", anchor=FIG_5_5),
-        Guess("double-swing gait", (-0.1924, 0.2043, -0.3061), "Fig. 5.11's double-swing gait", anchor=FIG_5_11),
-        Guess("single-swing gait", (-0.1255, 0.2615, -0.1641), "Fig. 5.11's single-swing gait", anchor=FIG_5_11),
+        Guess("gait", GAIT_FIG_5_5, "the period-one gait of Fig. 5.5", anchor=FIG_5_5),
+        Guess("double-swing gait", GAIT_FIG_5_11_DOUBLE, "Fig. 5.11's double-swing gait", anchor=FIG_5_11),
+        Guess("single-swing gait", GAIT_FIG_5_11_SINGLE, "Fig. 5.11's single-swing gait", anchor=FIG_5_11),
     ]
 
 

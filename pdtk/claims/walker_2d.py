@@ -477,8 +477,8 @@ def claims() -> list[Claim]:
 
     # --- Fig. 5.11: double-swing and single-swing gaits ----------------------------------------------
     for label, s0, printed, period, sigma, wrong in (
-        ("double", (-0.1924, 0.2043, -0.3061), ("-0.1924", "0.2043", "-0.3061"), "4.0059", "0.3503", (True, True)),
-        ("single", (-0.1255, 0.2615, -0.1641), ("-0.1255", "0.2615", "-0.1641"), "1.0271", "0.8668", (True, True)),
+        ("double", w.GAIT_FIG_5_11_DOUBLE, ("-0.1924", "0.2043", "-0.3061"), "4.0059", "0.3503", (True, True)),
+        ("single", w.GAIT_FIG_5_11_SINGLE, ("-0.1255", "0.2615", "-0.1641"), "1.0271", "0.8668", (True, True)),
     ):
         for k, name in enumerate(("theta_st", "omega_st", "omega_sw")):
             add(

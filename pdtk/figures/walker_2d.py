@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from pdtk.derivations import walker_2d as w
 from pdtk.studies import walker_2d as st
 
 LINE, DOT = {"color": "C0", "lw": 1.4}, {"color": "C3", "ms": 4, "ls": "none", "marker": "o"}
@@ -70,7 +71,7 @@ def fig_5_11(quick: bool = False):
         [spec[0, 0], spec[0, 1]],
         "walker_2d",
         st.FIG_5_11,
-        (-0.1924, 0.2043, -0.3061),
+        w.GAIT_FIG_5_11_DOUBLE,
         "Fig. 5.11: double-swing gait (I = 0.0001922, z = 0.998)",
     )
     _gait_panel(
@@ -78,7 +79,7 @@ def fig_5_11(quick: bool = False):
         [spec[1, 0], spec[1, 1]],
         "walker_2d",
         st.FIG_5_11,
-        (-0.1255, 0.2615, -0.1641),
+        w.GAIT_FIG_5_11_SINGLE,
         "single-swing gait, same parameters",
     )
     fig.tight_layout()

@@ -36,7 +36,7 @@ PI_350 = math.pi / 350
 BASE = {"slope": PI_350, "inertia": 0.0827, "x": -0.001, "z": 0.878}
 FIG_5_5 = w.FIG_5_5
 FIG_5_11 = w.FIG_5_11
-SEED_GAIT = (-0.1847, 0.2080, -0.0220)  # Fig. 5.5 (theta_st, theta_st', theta_sw'), a Newton start
+SEED_GAIT = w.GAIT_FIG_5_5  # Fig. 5.5 (theta_st, theta_st', theta_sw'), a Newton start
 MODELS: dict[str, Model] = {"walker_2d": w.MODEL, "simplest_walker": w.SIMPLEST_WALKER}
 MAP_TOL = {"rtol": 1e-12, "atol": 1e-14}  # continuation differences the map with steps of 1e-6
 
