@@ -308,7 +308,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("figure", help="reproduce a seed figure (PNG by default)")
     p.add_argument("name", nargs="?")
     p.add_argument("--format", choices=["png", "pdf"], default="png")
-    p.add_argument("--out", help="output file (default: NAME.FORMAT in the working directory)")
+    p.add_argument("--out", help="output file, or a folder for NAME.FORMAT in it (default: NAME.FORMAT here)")
     p.add_argument("--list", action="store_true", help="list the figures")
     p.add_argument("--quick", action="store_true", help="coarser grids (for tests)")
     p.set_defaults(func=cmd_figure)
